@@ -1,0 +1,53 @@
+"""Where the package's data files (msg_config/, scenarios/, urdf/, launch/) are found.
+
+Looked up in this order: a source checkout (the repository root beside this package),
+``<sys.prefix>/share/loglo_ros`` (``pip install .`` and colcon's install space), and the
+ament index when ``ament_index_python`` imports.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+PACKAGE = "loglo_ros"
+_DATA_DIRS = ("msg_config", "scenarios", "urdf", "launch", "rviz")
+
+
+def share_dir() -> Path:
+    """Return the directory holding ``msg_config/``, ``scenarios/`` and the rest."""
+    here = Path(__file__).resolve().parent.parent
+    if (here / "msg_config").is_dir() and (here / "package.xml").is_file():
+        return here
+    candidate = Path(sys.prefix) / "share" / PACKAGE
+    if (candidate / "msg_config").is_dir():
+        return candidate
+    try:  # pragma: no cover - only on a ROS machine
+        from ament_index_python.packages import get_package_share_directory
+
+        return Path(get_package_share_directory(PACKAGE))
+    except Exception:  # noqa: BLE001 - any failure means "not found here"
+        pass
+    raise FileNotFoundError(
+        f"cannot find the {PACKAGE} data files (msg_config/, scenarios/): looked in {here} "
+        f"and {candidate}"
+    )
+
+
+def data_path(*parts: str) -> Path:
+    """Return ``share_dir()/parts...`` (the file need not exist)."""
+    return share_dir().joinpath(*parts)
+
+
+def default_machine_file() -> Path:
+    """The Caterpillar 215B machine description shipped with the package."""
+    return data_path("msg_config", "machines", "cat215b.yaml")
+
+
+def scenario_file(name: str) -> Path:
+    """Resolve a scenario given as a path or as a shipped name (with or without .yaml)."""
+    p = Path(name)
+    if p.is_file():
+        return p
+    stem = name if name.endswith(".yaml") else name + ".yaml"
+    return data_path("scenarios", stem)
