@@ -1,0 +1,161 @@
+"""YAML loading with line numbers, and the small checks every file parser shares.
+
+Parsers read a file once with :func:`load_yaml`, which returns the plain data and a
+:class:`Source` that remembers the line of every key (dotted path, list items as ``[i]``).
+Validation then calls the ``Source`` helpers, so every :class:`ConfigError` names the file,
+the key, the line and the rule broken.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .errors import ConfigError
+
+
+@dataclass
+class Source:
+    """Where data came from: the file name and the line of each dotted key."""
+
+    file: str | None = None
+    lines: dict[str, int] = field(default_factory=dict)
+
+    def line(self, key: str) -> int | None:
+        """Line (1-based) of ``key`` or of its closest parent that has one."""
+        k = key
+        while k:
+            if k in self.lines:
+                return self.lines[k]
+            if "." not in k and "[" not in k:
+                break
+            cut = max(k.rfind("."), k.rfind("["))
+            k = k[:cut]
+        return None
+
+    def error(self, key: str, rule: str) -> ConfigError:
+        """Build (not raise) the error for ``key`` breaking ``rule``."""
+        return ConfigError(rule, file=self.file, key=key or None, line=self.line(key))
+
+    # -- shared checks -------------------------------------------------------------------
+    def mapping(self, data: Any, key: str) -> Mapping[str, Any]:
+        """``data`` must be a mapping."""
+        if not isinstance(data, Mapping):
+            raise self.error(key, f"must be a mapping, got {type(data).__name__}")
+        return data
+
+    def keys(self, data: Mapping[str, Any], key: str, *, required: Iterable[str] = (),
+             optional: Iterable[str] = ()) -> None:
+        """Reject unknown keys and report the first missing required key."""
+        req = list(required)
+        allowed = set(req) | set(optional)
+        for k in data:
+            if k not in allowed:
+                raise self.error(_join(key, str(k)),
+                                 f"unknown key (allowed: {', '.join(sorted(allowed))})")
+        for k in req:
+            if k not in data:
+                raise self.error(_join(key, k), "missing required key")
+
+    def number(self, data: Mapping[str, Any], key: str, name: str, *,
+               default: float | None = None, minimum: float | None = None,
+               maximum: float | None = None, positive: bool = False) -> float:
+        """A finite real number, optionally bounded; bool is not a number."""
+        full = _join(key, name)
+        if name not in data:
+            if default is None:
+                raise self.error(full, "missing required key")
+            return float(default)
+        v = data[name]
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise self.error(full, f"must be a number, got {type(v).__name__} {v!r}")
+        v = float(v)
+        if not math.isfinite(v):
+            raise self.error(full, f"must be finite, got {v}")
+        if positive and v <= 0.0:
+            raise self.error(full, f"must be > 0, got {v:g}")
+        if minimum is not None and v < minimum:
+            raise self.error(full, f"must be >= {minimum:g}, got {v:g}")
+        if maximum is not None and v > maximum:
+            raise self.error(full, f"must be <= {maximum:g}, got {v:g}")
+        return v
+
+    def vector(self, data: Mapping[str, Any], key: str, name: str, size: int) -> tuple[float, ...]:
+        """A list of ``size`` finite numbers."""
+        full = _join(key, name)
+        if name not in data:
+            raise self.error(full, "missing required key")
+        v = data[name]
+        if not isinstance(v, (list, tuple)) or len(v) != size:
+            raise self.error(full, f"must be a list of {size} numbers, got {v!r}")
+        out = []
+        for i, x in enumerate(v):
+            if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+                raise self.error(f"{full}[{i}]", f"must be a finite number, got {x!r}")
+            out.append(float(x))
+        return tuple(out)
+
+    def string(self, data: Mapping[str, Any], key: str, name: str, *,
+               default: str | None = None, choices: Iterable[str] | None = None) -> str:
+        """A string, optionally one of ``choices``."""
+        full = _join(key, name)
+        if name not in data:
+            if default is None:
+                raise self.error(full, "missing required key")
+            return default
+        v = data[name]
+        if not isinstance(v, str):
+            raise self.error(full, f"must be a string, got {type(v).__name__} {v!r}")
+        if choices is not None:
+            allowed = list(choices)
+            if v not in allowed:
+                raise self.error(full, f"must be one of {', '.join(allowed)}, got {v!r}")
+        return v
+
+
+def _join(key: str, name: str) -> str:
+    return f"{key}.{name}" if key else name
+
+
+def _record_lines(node: yaml.Node, prefix: str, lines: dict[str, int]) -> None:
+    if isinstance(node, yaml.MappingNode):
+        for knode, vnode in node.value:
+            k = _join(prefix, str(knode.value))
+            lines[k] = knode.start_mark.line + 1
+            _record_lines(vnode, k, lines)
+    elif isinstance(node, yaml.SequenceNode):
+        for i, item in enumerate(node.value):
+            k = f"{prefix}[{i}]"
+            lines[k] = item.start_mark.line + 1
+            _record_lines(item, k, lines)
+
+
+def loads_yaml(text: str, *, file: str | None = None) -> tuple[Any, Source]:
+    """Parse YAML text; a syntax error becomes a :class:`ConfigError` with its line."""
+    src = Source(file=file)
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        line = mark.line + 1 if mark is not None else None
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise ConfigError(f"invalid YAML: {problem}", file=file, line=line) from exc
+    if node is not None:
+        _record_lines(node, "", src.lines)
+    return data, src
+
+
+def load_yaml(path: str | Path) -> tuple[Any, Source]:
+    """Read and parse a YAML file; a missing file is a :class:`ConfigError` too."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError(f"cannot read file: {exc.strerror or exc}", file=str(p)) from exc
+    return loads_yaml(text, file=str(p))
