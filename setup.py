@@ -51,6 +51,10 @@ setup(
     entry_points={
         "console_scripts": [
             "loglo-ros = loglo_ros.cli:main",
+            "sim_node = loglo_ros.nodes.sim_node:main",
+            "monitor_node = loglo_ros.nodes.monitor_node:main",
+            "teleop_node = loglo_ros.nodes.teleop_node:main",
+            "scenario_player = loglo_ros.nodes.scenario_player:main",
         ],
     },
 )

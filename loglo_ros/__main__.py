@@ -1,0 +1,7 @@
+"""``python -m loglo_ros ...`` is the ``loglo-ros`` command."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())

@@ -1,0 +1,146 @@
+"""The ``loglo-ros`` command: ``scenario run|check|list`` and ``demo``.
+
+``loglo-ros scenario run FILE --out DIR [--rate HZ] [--progress] [--no-plots]`` runs a
+scenario offline and writes trajectory.csv, columns.json, events.json, summary.json and PNG
+plots into DIR. A shipped scenario may be named without its path (``paper_case1_horizontal``).
+A bad file prints one line naming file, key, line and rule, and exits with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+__all__ = ["build_parser", "main"]
+
+EXIT_OK = 0
+EXIT_MODEL = 1      # the model failed or left its validity (integration error)
+EXIT_USAGE = 2      # bad file, bad option
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with its subcommands."""
+    p = argparse.ArgumentParser(prog="loglo-ros",
+                                description="Tip-over model of a hydraulic log-loader "
+                                            "(Abo-Shanab & Sepehri) and its ROS 2 nodes.")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    sc = sub.add_parser("scenario", help="run or check scenario files offline")
+    ssub = sc.add_subparsers(dest="action", required=True)
+    run = ssub.add_parser("run", help="run a scenario and write its results")
+    run.add_argument("file", help="scenario YAML file, or the name of a shipped scenario")
+    run.add_argument("--out", required=True, help="output directory (created)")
+    run.add_argument("--rate", type=float, default=100.0,
+                     help="output sample rate in Hz (default 100); the integration itself "
+                          "does not depend on it")
+    run.add_argument("--machine", default=None,
+                     help="machine file overriding the scenario's")
+    run.add_argument("--progress", action="store_true",
+                     help="show a progress bar on stderr even when it is not a terminal")
+    run.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    run.add_argument("--quiet", action="store_true", help="print nothing on success")
+    chk = ssub.add_parser("check", help="validate a scenario file")
+    chk.add_argument("file")
+    ssub.add_parser("list", help="list the shipped scenarios")
+
+    demo = sub.add_parser("demo", help="run the live demo (see docs/nodes.md)",
+                          add_help=False)
+    demo.add_argument("args", nargs=argparse.REMAINDER)
+    return p
+
+
+def _err(msg: str) -> None:
+    print(f"loglo-ros: error: {msg}", file=sys.stderr)
+
+
+def _scenario_run(ns: argparse.Namespace) -> int:
+    from .model.errors import ConfigError, LogloError
+    from .model.params import load_machine
+    from .model.runner import run_scenario, write_outputs
+    from .model.scenario import load_scenario
+    from .paths import scenario_file
+
+    if not ns.rate > 0.0 or ns.rate != ns.rate or ns.rate == float("inf"):
+        _err(f"--rate must be a positive number of Hz, got {ns.rate}")
+        return EXIT_USAGE
+    try:
+        scenario = load_scenario(scenario_file(ns.file))
+        machine = load_machine(ns.machine or scenario.machine_file)
+        progress = ns.progress or sys.stderr.isatty()
+        result = run_scenario(scenario, rate=ns.rate, machine=machine, progress=progress)
+        written = write_outputs(result, ns.out, plots=not ns.no_plots)
+    except ConfigError as exc:
+        _err(str(exc))
+        return EXIT_USAGE
+    except LogloError as exc:
+        _err(f"{type(exc).__name__}: {exc}")
+        return EXIT_MODEL
+    except OSError as exc:
+        _err(f"cannot write results to {ns.out}: {exc.strerror or exc}")
+        return EXIT_USAGE
+    if not ns.quiet:
+        s = result.summary
+        print(f"{scenario.name}: final phase {s['final_phase']}, tipped "
+              f"{s['tip_edge'] or 'never'}"
+              + (f" at {s['tip_onset_time_s']:.3f} s" if s["tipped"] else "")
+              + f", peak tilt {s['peak_tilt_deg']:.2f} deg, {s['impacts']} impacts, "
+              f"{s['run']['real_time_factor']:.1f}x real time")
+        print(f"wrote {len(written)} files to {ns.out}")
+    return EXIT_OK
+
+
+def _scenario_check(ns: argparse.Namespace) -> int:
+    from .model.errors import ConfigError
+    from .model.params import load_machine
+    from .model.runner import build_simulator
+    from .model.scenario import load_scenario
+    from .paths import scenario_file
+
+    try:
+        scenario = load_scenario(scenario_file(ns.file))
+        build_simulator(scenario, load_machine(scenario.machine_file))
+    except ConfigError as exc:
+        _err(str(exc))
+        return EXIT_USAGE
+    print(f"{scenario.file}: ok ({scenario.name}, {scenario.duration:g} s)")
+    return EXIT_OK
+
+
+def _scenario_list() -> int:
+    from .paths import data_path
+
+    for p in sorted(data_path("scenarios").glob("*.yaml")):
+        print(p.stem)
+    return EXIT_OK
+
+
+def _demo(args: Sequence[str]) -> int:
+    try:
+        from . import demo
+    except ImportError as exc:
+        _err(f"the demo is not available (loglo_ros.demo does not import: {exc})")
+        return EXIT_USAGE
+    rc = demo.main(list(args))
+    return int(rc or 0)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``loglo-ros`` console script; returns the exit status."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["demo"]:  # everything after "demo" belongs to the demo
+        return _demo(argv[1:])
+    parser = build_parser()
+    ns = parser.parse_args(argv)
+    if ns.command == "scenario":
+        if ns.action == "run":
+            return _scenario_run(ns)
+        if ns.action == "check":
+            return _scenario_check(ns)
+        return _scenario_list()
+    parser.error(f"unknown command {ns.command!r}")  # pragma: no cover - argparse stops it
+    return EXIT_USAGE
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,980 @@
+"""The hybrid phase machine of section 4 and the :class:`Simulator` built on it.
+
+The machine is written the way Drake's SLIP example writes a hybrid system:
+
+- the discrete mode is a :class:`~loglo_ros.model.stability.Phase` carried beside the
+  continuous state (never inferred inside the right-hand side);
+- each mode has a smooth right-hand side (:func:`rhs_stable`, :func:`rhs_tipping`) that holds
+  no mode logic; inputs that jump (spool commands, payload) are held fixed over a segment and
+  the integration is restarted at every jump;
+- each guard is a named scalar function of ``(t, y)`` with a crossing direction
+  (:func:`guard_tip_front`, :func:`guard_tip_rear`, :func:`guard_touchdown`,
+  :func:`guard_overturn`, trigger margins); each reset map is a named function
+  (:func:`reset_tip_onset`, :func:`reset_impact`);
+- each mode has an energy function (:func:`mode_energy`) for the tests.
+
+Continuous state ``y`` (SI units, radians), one layout for every mode::
+
+    y = [base_tilt, q4, q5, base_tilt_rate, q4_dot, q5_dot,          # mechanics
+         P_i_boom, P_o_boom, s_boom, P_i_stick, P_o_stick, s_stick]  # hydraulics=True only
+
+``base_tilt`` > 0 tips forward over the front edge (docs/architecture.md); in phase 1 the
+base entries are held at zero. With ``hydraulics=False`` the arm follows prescribed joint
+trajectories (kinematic mode): its entries of ``y`` are overwritten from the trajectories and
+only the base is integrated.
+
+Integration uses scipy's ``OdeSolver`` step objects (the machinery under ``solve_ivp``) so that
+a run can be advanced in small pieces by a live node: the steps taken do not depend on the
+times the state is read at (``advance_to`` interpolates the dense output of each step), so the
+results do not depend on the output rate. Events are located in each step with ``brentq`` on
+the step's dense output, as ``solve_ivp`` does; ``max_step`` bounds the step so that two sign
+changes of a guard within one step cannot be missed. All tolerances live in
+:class:`Tolerances`.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any, Protocol
+
+import numpy as np
+from scipy.integrate import LSODA, RK45, BDF, DOP853, Radau
+from scipy.optimize import brentq
+
+from .errors import IntegrationError
+from .scenario import MoveTo, Quintic, Schedule, Trigger, quintic_move
+from .stability import Phase
+
+__all__ = [
+    "HybridEvent",
+    "Plant",
+    "SimState",
+    "Simulator",
+    "Tolerances",
+    "guard_overturn",
+    "guard_tip_front",
+    "guard_tip_rear",
+    "guard_touchdown",
+    "mode_energy",
+    "reset_impact",
+    "reset_tip_onset",
+    "rhs_stable",
+    "rhs_tipping",
+]
+
+# -- state layout -------------------------------------------------------------------------
+TILT, Q4, Q5, W, V4, V5 = range(6)
+PBI, PBO, SB, PSI, PSO, SS = range(6, 12)
+N_MECH = 6
+N_HYD = 12
+
+_METHODS = {"LSODA": LSODA, "RK45": RK45, "BDF": BDF, "DOP853": DOP853, "Radau": Radau}
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """Every numerical tolerance of the integrator, in one place.
+
+    rtol: relative tolerance of the steps; atol_*: absolute tolerances per kind of state
+    (rad, rad/s, Pa, spool -); max_step: s, the longest step (bounds how close two guard
+    crossings may be and still be seen); method: a scipy ``OdeSolver`` name; event_xtol: s,
+    the root-finding tolerance of an event time; past_event: s, the first probe "just past" an
+    event (grown x10 until the guard has strictly changed sign).
+    """
+
+    rtol: float = 1e-6
+    atol_angle: float = 1e-8
+    atol_rate: float = 1e-7
+    atol_pressure: float = 10.0
+    atol_spool: float = 1e-6
+    max_step: float = 0.02
+    method: str = "LSODA"
+    event_xtol: float = 1e-12
+    past_event: float = 1e-10
+
+    def atol(self, n: int) -> np.ndarray:
+        """The absolute tolerance vector for a state of length ``n`` (6 or 12)."""
+        a = [self.atol_angle] * 3 + [self.atol_rate] * 3
+        if n > N_MECH:
+            a += [self.atol_pressure, self.atol_pressure, self.atol_spool] * 2
+        return np.array(a[:n])
+
+
+# -- the plant: what the phase machine needs from the model --------------------------------
+class Plant(Protocol):
+    """The rigid-body model the phase machine integrates (see :mod:`loglo_ros.model.plant`).
+
+    Velocities and accelerations are those of ``(base_tilt, q4, q5)``; ``m_p`` is the payload
+    mass (kg). All methods take and return plain floats or small arrays, SI units.
+    """
+
+    def phase1(self, q4: float, q5: float, v4: float, v5: float, m_p: float
+               ) -> tuple[float, float, float, float, float]:
+        """(D11, D12, D22, b1, b2) of the arm on a fixed base; ``D a + b = tau``."""
+
+    def phase2(self, edge: Phase, tilt: float, q4: float, q5: float, w: float, v4: float,
+               v5: float, m_p: float) -> tuple[np.ndarray, np.ndarray]:
+        """(D 3x3, b 3) of the base turning on ``edge``, coordinates (tilt, q4, q5)."""
+
+    def moments(self, tilt: float, q4: float, q5: float, v4: float, v5: float, a4: float,
+                a5: float, m_p: float) -> tuple[float, float]:
+        """(M_f, M_r) in N m, eqs. (17)-(18) general form, base at rest at ``tilt``."""
+
+    def tipping_angle(self, edge: Phase, q4: float, q5: float, m_p: float) -> float:
+        """Tilt magnitude (rad, > 0 if stable at rest) where the total CG passes the edge."""
+
+    def impact(self, edge: Phase, q4: float, q5: float, w: float, v4: float, v5: float,
+               m_p: float, *, arm_locked: bool) -> ImpactOutcome:
+        """Plastic impact of the free edge when the base turning on ``edge`` lands."""
+
+    def energy(self, phase: Phase, tilt: float, q4: float, q5: float, w: float, v4: float,
+               v5: float, m_p: float) -> tuple[float, float]:
+        """(kinetic, potential) energy in J; potential zero with the base at rest, arm at
+        q = 0, measured along gravity."""
+
+
+@dataclass(frozen=True)
+class ImpactOutcome:
+    """What the plant's impact map returns (step 5 decided): the phase after, and the
+    velocities (tilt rate, q4 dot, q5 dot) after; energies J; impulse N s (ground, at B)."""
+
+    phase_after: Phase
+    w_after: float
+    v4_after: float
+    v5_after: float
+    kinetic_before: float
+    kinetic_after: float
+    impulse: tuple[float, float]
+
+
+# -- records ------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class HybridEvent:
+    """One discrete event of a run.
+
+    kind: ``"tip_onset"``, ``"impact"``, ``"overturn"``, ``"both_lift"``, ``"trigger"``,
+    ``"payload"``; velocities are (base_tilt_rate, boom_rate, stick_rate) in rad/s before and
+    after; kinetic energies in J; ``detail`` names the guard, trigger or edge.
+    """
+
+    t: float
+    kind: str
+    phase_before: Phase
+    phase_after: Phase
+    velocities_before: tuple[float, float, float]
+    velocities_after: tuple[float, float, float]
+    kinetic_energy_before: float
+    kinetic_energy_after: float
+    base_tilt: float = 0.0
+    detail: str = ""
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready mapping (phases as their string values)."""
+        return {
+            "t": self.t, "kind": self.kind, "phase_before": self.phase_before.value,
+            "phase_after": self.phase_after.value,
+            "velocities_before": list(self.velocities_before),
+            "velocities_after": list(self.velocities_after),
+            "kinetic_energy_before": self.kinetic_energy_before,
+            "kinetic_energy_after": self.kinetic_energy_after,
+            "base_tilt": self.base_tilt, "detail": self.detail,
+        }
+
+
+@dataclass(frozen=True)
+class SimState:
+    """The machine at time ``t`` (SI, radians); fields in the order of the trajectory CSV.
+
+    ``events``: the events recorded since the previous :meth:`Simulator.advance_to`.
+    Moments are computed with the base held at its current tilt (exact in phase 1).
+    """
+
+    t: float
+    phase: Phase
+    base_tilt: float
+    boom_angle: float
+    stick_angle: float
+    base_tilt_rate: float
+    boom_rate: float
+    stick_rate: float
+    boom_torque: float
+    stick_torque: float
+    moment_front: float
+    moment_rear: float
+    energy_stability_front: float
+    energy_stability_rear: float
+    force_angle_front: float
+    force_angle_rear: float
+    boom_p_in: float
+    boom_p_out: float
+    stick_p_in: float
+    stick_p_out: float
+    boom_command: float
+    stick_command: float
+    payload_mass: float
+    events: tuple[HybridEvent, ...] = ()
+
+
+#: SimState fields written to the trajectory CSV, in order (all but ``events``).
+CSV_FIELDS: tuple[str, ...] = tuple(
+    f for f in SimState.__dataclass_fields__ if f != "events")
+
+
+# -- inputs held over a segment ------------------------------------------------------------
+JointProfile = Schedule | Quintic
+
+
+@dataclass(frozen=True)
+class Inputs:
+    """What drives the machine over one segment: spool command profiles (hydraulics), joint
+    profiles (kinematic mode) and the payload (kg). Smooth in time inside a segment."""
+
+    boom_command: JointProfile
+    stick_command: JointProfile
+    boom_joint: JointProfile | None
+    stick_joint: JointProfile | None
+    payload_mass: float
+
+    def commands(self, t: float) -> tuple[float, float]:
+        """Spool commands (clamped to [-1, 1]) at ``t``."""
+        return (min(1.0, max(-1.0, self.boom_command.value(t))),
+                min(1.0, max(-1.0, self.stick_command.value(t))))
+
+
+@dataclass
+class _Context:
+    """Fixed things a right-hand side needs (not the inputs, not the state)."""
+
+    plant: Plant
+    hyd: Any | None  # HydraulicParams or None (kinematic mode)
+
+
+# -- arm drive ----------------------------------------------------------------------------
+def _kinematic_arm(inp: Inputs, t: float) -> tuple[float, float, float, float, float, float]:
+    """(q4, q5, v4, v5, a4, a5) of the prescribed joint trajectories at ``t``."""
+    q4, v4, a4 = inp.boom_joint.derivatives(t)
+    q5, v5, a5 = inp.stick_joint.derivatives(t)
+    return q4, q5, v4, v5, a4, a5
+
+
+def _hyd_rates(ctx: _Context, inp: Inputs, t: float, y: Sequence[float]
+               ) -> tuple[float, ...]:
+    """Hydraulic state rates (6) and joint torques (2) from M2's :func:`derivatives`."""
+    from .hydraulics import derivatives
+
+    ub, us = inp.commands(t)
+    return derivatives(ctx.hyd, y[Q4], y[Q5], y[V4], y[V5], y[PBI:SS + 1], ub, us)
+
+
+def _solve2(d11: float, d12: float, d22: float, r1: float, r2: float) -> tuple[float, float]:
+    det = d11 * d22 - d12 * d12
+    return (d22 * r1 - d12 * r2) / det, (d11 * r2 - d12 * r1) / det
+
+
+# -- right-hand sides (smooth, no mode logic) ----------------------------------------------
+def rhs_stable(ctx: _Context, inp: Inputs, t: float, y: np.ndarray) -> np.ndarray:
+    """Phase 1: the base rests on both edges; the arm moves under the actuator torques.
+
+    D(q) a = tau - (C + H), eq. (1) with n = 2. Kinematic mode: nothing but the arm
+    trajectory moves.
+    """
+    dy = np.zeros_like(y)
+    if ctx.hyd is None:
+        _, _, v4, v5, a4, a5 = _kinematic_arm(inp, t)
+        dy[Q4], dy[Q5], dy[V4], dy[V5] = v4, v5, a4, a5
+        return dy
+    h = _hyd_rates(ctx, inp, t, y)
+    d11, d12, d22, b1, b2 = ctx.plant.phase1(y[Q4], y[Q5], y[V4], y[V5], inp.payload_mass)
+    a4, a5 = _solve2(d11, d12, d22, h[6] - b1, h[7] - b2)
+    dy[Q4], dy[Q5], dy[V4], dy[V5] = y[V4], y[V5], a4, a5
+    dy[PBI:SS + 1] = h[:6]
+    return dy
+
+
+def rhs_tipping(edge: Phase, ctx: _Context, inp: Inputs, t: float, y: np.ndarray
+                ) -> np.ndarray:
+    """Phase 2a/2b: the base turns on ``edge``; eq. (1) with n = 3, no torque on the base.
+
+    Kinematic mode: the arm accelerations are prescribed and the first row of (1) gives the
+    base acceleration, D11 w_dot = -b1 - D12 a4 - D13 a5.
+    """
+    dy = np.zeros_like(y)
+    if ctx.hyd is None:
+        q4, q5, v4, v5, a4, a5 = _kinematic_arm(inp, t)
+        D, b = ctx.plant.phase2(edge, y[TILT], q4, q5, y[W], v4, v5, inp.payload_mass)
+        dy[TILT] = y[W]
+        dy[W] = -(b[0] + D[0, 1] * a4 + D[0, 2] * a5) / D[0, 0]
+        dy[Q4], dy[Q5], dy[V4], dy[V5] = v4, v5, a4, a5
+        return dy
+    h = _hyd_rates(ctx, inp, t, y)
+    D, b = ctx.plant.phase2(edge, y[TILT], y[Q4], y[Q5], y[W], y[V4], y[V5],
+                            inp.payload_mass)
+    acc = np.linalg.solve(D, np.array([-b[0], h[6] - b[1], h[7] - b[2]]))
+    dy[TILT], dy[Q4], dy[Q5] = y[W], y[V4], y[V5]
+    dy[W], dy[V4], dy[V5] = acc
+    dy[PBI:SS + 1] = h[:6]
+    return dy
+
+
+def _rhs(phase: Phase, ctx: _Context, inp: Inputs) -> Callable[[float, np.ndarray], np.ndarray]:
+    """The right-hand side of ``phase`` as a function of (t, y) for the solver."""
+    if phase is Phase.STABLE:
+        return lambda t, y: rhs_stable(ctx, inp, t, y)
+    if phase in (Phase.TIP_FRONT, Phase.TIP_REAR):
+        return lambda t, y: rhs_tipping(phase, ctx, inp, t, y)
+    return lambda t, y: np.zeros_like(y)
+
+
+def arm_state(ctx: _Context, inp: Inputs, t: float, y: Sequence[float]
+              ) -> tuple[float, float, float, float]:
+    """(q4, q5, v4, v5) at ``t``: from ``y``, or from the trajectories in kinematic mode."""
+    if ctx.hyd is None:
+        q4, q5, v4, v5, _, _ = _kinematic_arm(inp, t)
+        return q4, q5, v4, v5
+    return y[Q4], y[Q5], y[V4], y[V5]
+
+
+def stable_accelerations(ctx: _Context, inp: Inputs, t: float, y: Sequence[float]
+                         ) -> tuple[float, float, float, float]:
+    """(a4, a5, tau4, tau5) of the arm on a fixed base (phase-1 dynamics) at (t, y)."""
+    if ctx.hyd is None:
+        q4, q5, v4, v5, a4, a5 = _kinematic_arm(inp, t)
+        d11, d12, d22, b1, b2 = ctx.plant.phase1(q4, q5, v4, v5, inp.payload_mass)
+        return a4, a5, d11 * a4 + d12 * a5 + b1, d12 * a4 + d22 * a5 + b2
+    h = _hyd_rates(ctx, inp, t, y)
+    d11, d12, d22, b1, b2 = ctx.plant.phase1(y[Q4], y[Q5], y[V4], y[V5], inp.payload_mass)
+    a4, a5 = _solve2(d11, d12, d22, h[6] - b1, h[7] - b2)
+    return a4, a5, h[6], h[7]
+
+
+# -- guards (named scalar functions; the crossing direction is their attribute) ------------
+def guard_tip_front(ctx: _Context, inp: Inputs, t: float, y: Sequence[float]) -> float:
+    """Phase 1 -> 2b when M_f crosses zero downward (eq. (19)); value M_f in N m."""
+    q4, q5, v4, v5 = arm_state(ctx, inp, t, y)
+    a4, a5, _, _ = stable_accelerations(ctx, inp, t, y)
+    return ctx.plant.moments(0.0, q4, q5, v4, v5, a4, a5, inp.payload_mass)[0]
+
+
+def guard_tip_rear(ctx: _Context, inp: Inputs, t: float, y: Sequence[float]) -> float:
+    """Phase 1 -> 2a when M_r crosses zero upward (eq. (19)); value M_r in N m."""
+    q4, q5, v4, v5 = arm_state(ctx, inp, t, y)
+    a4, a5, _, _ = stable_accelerations(ctx, inp, t, y)
+    return ctx.plant.moments(0.0, q4, q5, v4, v5, a4, a5, inp.payload_mass)[1]
+
+
+def guard_touchdown(ctx: _Context, inp: Inputs, t: float, y: Sequence[float]) -> float:
+    """Phase 2 -> impact when the base tilt returns to zero (rad); the direction is set by
+    the edge: downward for 2b (tilt > 0), upward for 2a (tilt < 0)."""
+    return y[TILT]
+
+
+def guard_overturn(edge: Phase, ctx: _Context, inp: Inputs, t: float, y: Sequence[float]
+                   ) -> float:
+    """Phase 2 -> OVERTURNED when |tilt| passes the tipping angle of the current pose (rad):
+    value |tilt| - tipping_angle, crossing upward. Beyond it gravity turns the machine over."""
+    q4, q5, _, _ = arm_state(ctx, inp, t, y)
+    theta = ctx.plant.tipping_angle(edge, q4, q5, inp.payload_mass)
+    tilt = y[TILT] if edge is Phase.TIP_FRONT else -y[TILT]
+    return tilt - theta
+
+
+# -- reset maps -----------------------------------------------------------------------------
+def reset_tip_onset(y: np.ndarray) -> np.ndarray:
+    """Phase 1 -> 2: the base starts to turn at tilt 0 with rate 0; arm state continuous."""
+    z = y.copy()
+    z[TILT] = 0.0
+    z[W] = 0.0
+    return z
+
+
+def reset_impact(ctx: _Context, inp: Inputs, edge: Phase, t: float, y: np.ndarray
+                 ) -> tuple[np.ndarray, ImpactOutcome]:
+    """Phase 2 -> impact of the free edge (eq. (A13), five-link model, plastic), then step 5:
+    rest on both edges (phase 1) or turn over the other edge (rocking). Positions unchanged,
+    the tilt snapped to exactly zero; velocities from the plant's impact law. Kinematic mode:
+    the arm is held to its trajectory through the impact (arm_locked)."""
+    q4, q5, v4, v5 = arm_state(ctx, inp, t, y)
+    out = ctx.plant.impact(edge, q4, q5, y[W], v4, v5, inp.payload_mass,
+                           arm_locked=ctx.hyd is None)
+    z = y.copy()
+    z[TILT] = 0.0
+    z[W] = out.w_after if out.phase_after in (Phase.TIP_FRONT, Phase.TIP_REAR) else 0.0
+    if ctx.hyd is not None:
+        z[V4] = out.v4_after
+        z[V5] = out.v5_after
+    return z, out
+
+
+def mode_energy(plant: Plant, phase: Phase, y: Sequence[float], m_p: float
+                ) -> tuple[float, float]:
+    """(kinetic, potential) energy (J) of the mechanical state ``y`` in ``phase``."""
+    return plant.energy(phase, y[TILT], y[Q4], y[Q5], y[W], y[V4], y[V5], m_p)
+
+
+# -- event bookkeeping ----------------------------------------------------------------------
+@dataclass(frozen=True)
+class _Guard:
+    """A guard armed for one segment: name, function of (t, y), direction, and what it means."""
+
+    name: str
+    fn: Callable[[float, np.ndarray], float]
+    direction: int
+    kind: str                      # "tip", "touchdown", "overturn", "trigger"
+    trigger: Trigger | None = None
+
+
+@dataclass
+class _Piece:
+    """A stretch of the solution: dense interpolant on [t0, t1] in one phase with one input."""
+
+    t0: float
+    t1: float
+    phase: Phase
+    inp: Inputs
+    sol: Callable[[float], np.ndarray] | None  # None: constant state y0
+    y0: np.ndarray
+
+    def y(self, t: float) -> np.ndarray:
+        """State at ``t`` (clamped to the piece)."""
+        if self.sol is None:
+            return self.y0
+        return np.asarray(self.sol(min(max(t, self.t0), self.t1)))
+
+
+# -- the simulator ------------------------------------------------------------------------
+class Simulator:
+    """The hybrid model integrated forward in time, usable offline and live.
+
+    ``Simulator(machine, slope=0.0, boom_angle=..., stick_angle=..., payload_mass=...,
+    hydraulics=True)``; ``set_command``, ``set_payload``, ``advance_to(t)``, ``copy()``,
+    ``state`` as in docs/architecture.md. Offline extras: command schedules, joint
+    trajectories (kinematic mode), state triggers and timed payload events.
+
+    The machine starts at rest in phase 1 (or in the phase (19) selects at rest). With
+    hydraulics the chamber pressures start at the values that hold the static load at neutral
+    spool (:func:`~loglo_ros.model.hydraulics.steady_state_pressures`).
+    """
+
+    def __init__(self, machine: Any, *, slope: float = 0.0, boom_angle: float,
+                 stick_angle: float, payload_mass: float = 0.0, hydraulics: bool = True,
+                 tolerances: Tolerances | None = None, plant: Plant | None = None,
+                 t0: float = 0.0) -> None:
+        from .monitor import make_plant
+
+        self.machine = machine
+        self.slope = float(slope)
+        self.tol = tolerances or Tolerances()
+        if hydraulics and machine.hydraulics is None:
+            from .errors import ConfigError
+
+            raise ConfigError("machine has no hydraulics section; use hydraulics=False",
+                              file=getattr(machine, "source", None), key="hydraulics")
+        self.hydraulics = bool(hydraulics)
+        self._ctx = _Context(plant or make_plant(machine, self.slope),
+                             machine.hydraulics if hydraulics else None)
+        n = N_HYD if hydraulics else N_MECH
+        y = np.zeros(n)
+        y[Q4], y[Q5] = float(boom_angle), float(stick_angle)
+        self._inp = Inputs(Schedule.constant(0.0), Schedule.constant(0.0),
+                           Schedule.constant(float(boom_angle)),
+                           Schedule.constant(float(stick_angle)), float(payload_mass))
+        if hydraulics:
+            y[PBI:SS + 1] = self._holding_pressures(y, payload_mass)
+        self._t = float(t0)
+        self._phase = Phase.STABLE
+        self._y = y
+        self._pieces: list[_Piece] = []
+        self._solver: Any = None
+        self._guards: list[_Guard] = []
+        self._g_old: list[float] = []
+        self._breaks: list[float] = []       # future times where inputs jump, sorted
+        self._timed_payload: list[tuple[float, float]] = []
+        self._triggers: list[Trigger] = []
+        self._cmd_sched: dict[str, Schedule] = {}
+        self._events: list[HybridEvent] = []
+        self._reported = 0
+        self.nfev = 0
+        self._begin_segment(self._t, self._y, self._phase, check_entry=True)
+
+    # -- public API ------------------------------------------------------------------------
+    @property
+    def t(self) -> float:
+        """Current (observed) simulation time, s."""
+        return self._t
+
+    @property
+    def phase(self) -> Phase:
+        """Phase at the current (observed) time."""
+        return self._current_piece(self._t).phase
+
+    @property
+    def events(self) -> list[HybridEvent]:
+        """Every event recorded so far (a copy)."""
+        return list(self._events)
+
+    @property
+    def state(self) -> SimState:
+        """The machine at the current time (no new events are consumed)."""
+        return self._state_at(self._t, self._current_piece(self._t), ())
+
+    def set_command(self, boom: float | None = None, stick: float | None = None) -> None:
+        """Hold spool commands (clamped to [-1, 1]) from now on; None keeps a circuit as it is.
+
+        A change restarts the integration at the current time (an input discontinuity);
+        setting the same values again costs nothing.
+        """
+        inp = self._inp
+        new = inp
+        if boom is not None:
+            b = min(1.0, max(-1.0, float(boom)))
+            if not (isinstance(inp.boom_command, Schedule) and inp.boom_command.times ==
+                    (0.0,) and inp.boom_command.values == (b,)):
+                new = replace(new, boom_command=Schedule.constant(b))
+                self._cmd_sched.pop("boom", None)
+        if stick is not None:
+            s = min(1.0, max(-1.0, float(stick)))
+            if not (isinstance(inp.stick_command, Schedule) and inp.stick_command.times ==
+                    (0.0,) and inp.stick_command.values == (s,)):
+                new = replace(new, stick_command=Schedule.constant(s))
+                self._cmd_sched.pop("stick", None)
+        if new is not inp:
+            self._change_inputs(new)
+
+    def set_command_schedule(self, circuit: str, schedule: Schedule) -> None:
+        """Drive ``circuit`` ("boom" or "stick") by ``schedule`` (absolute times, s)."""
+        self._check_circuit(circuit)
+        self._cmd_sched[circuit] = schedule
+        key = "boom_command" if circuit == "boom" else "stick_command"
+        self._add_breaks(schedule.breakpoints())
+        self._change_inputs(replace(self._inp, **{key: schedule}))
+
+    def set_joint_trajectory(self, joint: str, profile: JointProfile) -> None:
+        """Kinematic mode: ``joint`` ("boom" or "stick") follows ``profile`` (rad, absolute
+        times). Its value at the current time should equal the current angle."""
+        self._check_circuit(joint)
+        if self.hydraulics:
+            raise ValueError("joint trajectories need hydraulics=False")
+        key = "boom_joint" if joint == "boom" else "stick_joint"
+        self._add_breaks(profile.breakpoints())
+        self._change_inputs(replace(self._inp, **{key: profile}))
+
+    def set_payload(self, mass: float) -> None:
+        """Pick (mass > current) or drop a payload (kg) at the current time."""
+        m = float(mass)
+        if m < 0.0:
+            raise ValueError(f"payload mass must be >= 0 kg, got {m}")
+        if m != self._inp.payload_mass:
+            ph = self.phase
+            self._record("payload", self._t, ph, ph, self._y, self._y,
+                         detail=f"{self._inp.payload_mass:g} kg -> {m:g} kg")
+            self._change_inputs(replace(self._inp, payload_mass=m))
+
+    def add_payload_event(self, t: float, mass: float) -> None:
+        """Set the payload to ``mass`` (kg) at time ``t`` (s, not in the past)."""
+        if t < self._t:
+            raise ValueError(f"payload event at t = {t} s is in the past (now {self._t} s)")
+        self._timed_payload.append((float(t), float(mass)))
+        self._timed_payload.sort()
+        self._add_breaks((float(t),))
+
+    def add_trigger(self, trigger: Trigger) -> None:
+        """Arm a once-only state trigger (scenario.Trigger)."""
+        self._triggers.append(trigger)
+        self._restart_here()
+
+    def advance_to(self, t: float) -> SimState:
+        """Integrate up to time ``t`` (s) and return the state there (with new events)."""
+        t = float(t)
+        if t < self._t - 1e-12:
+            raise ValueError(f"advance_to({t}) is before the current time {self._t}")
+        while self._pieces[-1].t1 < t:
+            self._step()
+        piece = self._current_piece(t)
+        self._t = max(self._t, t)
+        self._y = piece.y(t).copy()
+        # forget pieces that end before now
+        while len(self._pieces) > 1 and self._pieces[0].t1 < self._t:
+            self._pieces.pop(0)
+        new = tuple(e for e in self._events[self._reported:] if e.t <= t)
+        self._reported += len(new)
+        return self._state_at(t, piece, new)
+
+    def copy(self) -> Simulator:
+        """An independent copy at the current time (the solver restarts on its first step)."""
+        other = object.__new__(Simulator)
+        other.__dict__.update(self.__dict__)
+        other._ctx = self._ctx
+        other._events = list(self._events)
+        other._triggers = list(self._triggers)
+        other._timed_payload = list(self._timed_payload)
+        other._breaks = list(self._breaks)
+        other._cmd_sched = dict(self._cmd_sched)
+        other._y = self._y.copy()
+        other._pieces = [copy.copy(p) for p in self._pieces]
+        other._restart_here()
+        return other
+
+    def energy(self) -> tuple[float, float]:
+        """(kinetic, potential) mechanical energy (J) now, in the current phase."""
+        piece = self._current_piece(self._t)
+        y = piece.y(self._t).copy()
+        q4, q5, v4, v5 = arm_state(self._ctx, piece.inp, self._t, y)
+        y[Q4], y[Q5], y[V4], y[V5] = q4, q5, v4, v5
+        return mode_energy(self._ctx.plant, piece.phase, y, piece.inp.payload_mass)
+
+    # -- internals ----------------------------------------------------------------------
+    @staticmethod
+    def _check_circuit(name: str) -> None:
+        if name not in ("boom", "stick"):
+            raise ValueError(f"circuit must be 'boom' or 'stick', got {name!r}")
+
+    def _holding_pressures(self, y: np.ndarray, m_p: float) -> list[float]:
+        from .hydraulics import steady_state_pressures
+
+        h = self.machine.hydraulics
+        _, _, _, b1, b2 = self._ctx.plant.phase1(y[Q4], y[Q5], 0.0, 0.0, m_p)
+        pb = steady_state_pressures(h.boom, h, y[Q4], b1)
+        ps = steady_state_pressures(h.stick, h, y[Q5], b2)
+        return [pb[0], pb[1], 0.0, ps[0], ps[1], 0.0]
+
+    def _add_breaks(self, times: Sequence[float]) -> None:
+        for tb in times:
+            if tb > self._t and tb not in self._breaks:
+                self._breaks.append(float(tb))
+        self._breaks.sort()
+
+    def _current_piece(self, t: float) -> _Piece:
+        for p in reversed(self._pieces):
+            if p.t0 <= t:
+                return p
+        return self._pieces[0]
+
+    def _change_inputs(self, inp: Inputs) -> None:
+        """New inputs from the current (observed) time on: cut the solution there."""
+        piece = self._current_piece(self._t)
+        y = piece.y(self._t).copy()
+        self._inp = inp
+        self._begin_segment(self._t, y, piece.phase, check_entry=True)
+
+    def _restart_here(self) -> None:
+        piece = self._current_piece(self._t)
+        self._inp = piece.inp if self._pieces else self._inp
+        self._begin_segment(self._t, piece.y(self._t).copy(), piece.phase, check_entry=True)
+
+    def _sync_kinematic(self, t: float, y: np.ndarray) -> np.ndarray:
+        if self._ctx.hyd is None:
+            q4, q5, v4, v5, _, _ = _kinematic_arm(self._inp, t)
+            y[Q4], y[Q5], y[V4], y[V5] = q4, q5, v4, v5
+        return y
+
+    def _begin_segment(self, t: float, y: np.ndarray, phase: Phase, *,
+                       check_entry: bool) -> None:
+        """Start integrating ``phase`` from (t, y) with the current inputs."""
+        y = self._sync_kinematic(t, np.asarray(y, dtype=float).copy())
+        # drop pieces that start after t (a restart in the middle of the last step)
+        while self._pieces and self._pieces[-1].t0 > t:
+            self._pieces.pop()
+        if self._pieces and self._pieces[-1].t1 > t:
+            self._pieces[-1].t1 = t
+        if check_entry:
+            phase, y = self._enter(t, y, phase)
+        self._phase = phase
+        self._y = y
+        if phase in (Phase.OVERTURNED, Phase.BOTH_LIFT):
+            self._solver = None
+            self._pieces.append(_Piece(t, math.inf, phase, self._inp, None, y.copy()))
+            return
+        self._guards = self._make_guards(phase)
+        for tb in list(self._breaks):
+            if tb <= t:
+                self._breaks.remove(tb)
+        t_bound = self._breaks[0] if self._breaks else t + 1.0e6
+        fun = _rhs(phase, self._ctx, self._inp)
+        counted = self._counting(fun)
+        cls = _METHODS[self.tol.method]
+        self._solver = cls(counted, t, y, t_bound, max_step=self.tol.max_step,
+                           rtol=self.tol.rtol, atol=self.tol.atol(len(y)))
+        self._g_old = [g.fn(t, y) for g in self._guards]
+        self._pieces.append(_Piece(t, t, phase, self._inp, None, y.copy()))
+        # a trigger that already holds fires now
+        for g in self._guards:
+            if g.kind == "trigger" and g.fn(t, y) > 0.0:
+                self._fire_trigger(g.trigger, t, y)
+                return
+
+    def _counting(self, fun: Callable[[float, np.ndarray], np.ndarray]
+                  ) -> Callable[[float, np.ndarray], np.ndarray]:
+        def f(t: float, y: np.ndarray) -> np.ndarray:
+            self.nfev += 1
+            return fun(t, y)
+        return f
+
+    def _enter(self, t: float, y: np.ndarray, phase: Phase) -> tuple[Phase, np.ndarray]:
+        """Entering phase 1 at rest: (19) may say the base tips at once (or both lift)."""
+        if phase is not Phase.STABLE:
+            return phase, y
+        m_f = guard_tip_front(self._ctx, self._inp, t, y)
+        m_r = guard_tip_rear(self._ctx, self._inp, t, y)
+        new = _select(m_f, m_r)
+        if new is Phase.STABLE:
+            return phase, y
+        z = reset_tip_onset(y)
+        kind = "both_lift" if new is Phase.BOTH_LIFT else "tip_onset"
+        self._record(kind, t, phase, new, y, z, detail=f"M_f={m_f:.6g} M_r={m_r:.6g}")
+        return new, z
+
+    def _make_guards(self, phase: Phase) -> list[_Guard]:
+        ctx, inp = self._ctx, self._inp
+        gs: list[_Guard] = []
+        if phase is Phase.STABLE:
+            gs.append(_Guard("tip_front", lambda t, y: guard_tip_front(ctx, inp, t, y), -1,
+                             "tip"))
+            gs.append(_Guard("tip_rear", lambda t, y: guard_tip_rear(ctx, inp, t, y), +1,
+                             "tip"))
+        else:
+            edge = phase
+            gs.append(_Guard("touchdown", lambda t, y: guard_touchdown(ctx, inp, t, y),
+                             -1 if edge is Phase.TIP_FRONT else +1, "touchdown"))
+            gs.append(_Guard("overturn", lambda t, y: guard_overturn(edge, ctx, inp, t, y),
+                             +1, "overturn"))
+        for trig in self._triggers:
+            gs.append(_Guard(f"trigger:{trig.name}", self._trigger_fn(trig), +1, "trigger",
+                             trig))
+        return gs
+
+    def _trigger_fn(self, trig: Trigger) -> Callable[[float, np.ndarray], float]:
+        ctx, inp = self._ctx, self._inp
+        need_moments = bool(trig.signals() & {"moment_front", "moment_rear"})
+
+        def fn(t: float, y: np.ndarray) -> float:
+            q4, q5, v4, v5 = arm_state(ctx, inp, t, y)
+            sig = {"t": t, "base_tilt": y[TILT], "boom_angle": q4, "stick_angle": q5,
+                   "base_tilt_rate": y[W], "boom_rate": v4, "stick_rate": v5}
+            if need_moments:
+                a4, a5, _, _ = stable_accelerations(ctx, inp, t, y)
+                sig["moment_front"], sig["moment_rear"] = ctx.plant.moments(
+                    y[TILT], q4, q5, v4, v5, a4, a5, inp.payload_mass)
+            return trig.margin(sig)
+        return fn
+
+    def _step(self) -> None:
+        """One solver step; locate the earliest guard crossing in it and handle it."""
+        solver = self._solver
+        if solver is None:  # frozen (overturned / both lift): the last piece is infinite
+            return
+        if solver.status == "finished":
+            self._at_break(solver.t, solver.y.copy())
+            return
+        msg = solver.step()
+        if solver.status == "failed":
+            raise IntegrationError(f"integration failed at t = {solver.t:.6g} s in phase "
+                                   f"{self._phase.value}: {msg}")
+        t_old, t_new = solver.t_old, solver.t
+        y_new = solver.y
+        if not np.all(np.isfinite(y_new)):
+            raise IntegrationError(f"non-finite state at t = {t_new:.6g} s")
+        sol = solver.dense_output()
+        g_new = [g.fn(t_new, y_new) for g in self._guards]
+        hit: tuple[float, int] | None = None
+        for i, g in enumerate(self._guards):
+            a, b = self._g_old[i], g_new[i]
+            if (g.direction >= 0 and a < 0.0 <= b) or (g.direction <= 0 and a > 0.0 >= b):
+                fn = g.fn
+                te = brentq(lambda tt, fn=fn: fn(tt, sol(tt)), t_old, t_new,
+                            xtol=self.tol.event_xtol, rtol=4 * np.finfo(float).eps)
+                if hit is None or te < hit[0]:
+                    hit = (te, i)
+        last = self._pieces[-1]
+        if last.sol is None and last.t1 == last.t0:
+            self._pieces.pop()
+        if hit is None:
+            self._pieces.append(_Piece(t_old, t_new, self._phase, self._inp, sol,
+                                       np.asarray(sol(t_old))))
+            self._g_old = g_new
+            if solver.status == "finished":
+                self._at_break(t_new, y_new.copy())
+            return
+        te, i = hit
+        self._pieces.append(_Piece(t_old, te, self._phase, self._inp, sol,
+                                   np.asarray(sol(t_old))))
+        self._handle(self._guards[i], te, sol, t_new)
+
+    def _at_break(self, t: float, y: np.ndarray) -> None:
+        """A scheduled input jump (command breakpoint or timed payload) at ``t``."""
+        while self._breaks and self._breaks[0] <= t + 1e-12:
+            self._breaks.pop(0)
+        inp = self._inp
+        while self._timed_payload and self._timed_payload[0][0] <= t + 1e-12:
+            _, m = self._timed_payload.pop(0)
+            if m != inp.payload_mass:
+                self._record("payload", t, self._phase, self._phase, y, y,
+                             detail=f"{inp.payload_mass:g} kg -> {m:g} kg")
+                inp = replace(inp, payload_mass=m)
+        self._inp = inp
+        self._begin_segment(t, y, self._phase, check_entry=True)
+
+    def _just_past(self, g: _Guard, te: float, sol: Callable[[float], np.ndarray],
+                   t_end: float) -> tuple[float, np.ndarray]:
+        """The first probe time after ``te`` where the guard has strictly changed sign."""
+        dt = self.tol.past_event
+        while True:
+            tp = min(te + dt, t_end)
+            yp = np.asarray(sol(tp))
+            v = g.fn(tp, yp)
+            if (g.direction > 0 and v > 0.0) or (g.direction < 0 and v < 0.0) or tp >= t_end:
+                return tp, yp
+            dt *= 10.0
+
+    def _handle(self, g: _Guard, te: float, sol: Callable[[float], np.ndarray],
+                t_end: float) -> None:
+        ye = np.asarray(sol(te)).copy()
+        phase = self._phase
+        if g.kind == "trigger":
+            self._fire_trigger(g.trigger, te, ye)
+            return
+        if g.kind == "tip":
+            tp, yp = self._just_past(g, te, sol, t_end)
+            self._pieces[-1].t1 = tp
+            m_f = guard_tip_front(self._ctx, self._inp, tp, yp)
+            m_r = guard_tip_rear(self._ctx, self._inp, tp, yp)
+            new = _select(m_f, m_r)
+            if new is Phase.STABLE:  # grazing: the guard came back; carry on in phase 1
+                self._begin_segment(tp, yp, phase, check_entry=False)
+                return
+            z = reset_tip_onset(yp)
+            kind = "both_lift" if new is Phase.BOTH_LIFT else "tip_onset"
+            self._record(kind, tp, phase, new, yp, z, detail=f"M_f={m_f:.6g} M_r={m_r:.6g}")
+            self._begin_segment(tp, z, new, check_entry=False)
+            return
+        if g.kind == "overturn":
+            self._record("overturn", te, phase, Phase.OVERTURNED, ye, ye,
+                         detail=f"over the {_edge_name(phase)} edge")
+            self._begin_segment(te, ye, Phase.OVERTURNED, check_entry=False)
+            return
+        # touchdown: impact
+        z, out = reset_impact(self._ctx, self._inp, phase, te, ye)
+        self._record("impact", te, phase, out.phase_after, ye, z,
+                     ke=(out.kinetic_before, out.kinetic_after),
+                     detail=f"{_edge_name(_other(phase))} edge strikes; impulse "
+                            f"({out.impulse[0]:.6g}, {out.impulse[1]:.6g}) N s")
+        self._begin_segment(te, z, out.phase_after, check_entry=True)
+
+    def _fire_trigger(self, trig: Trigger, t: float, y: np.ndarray) -> None:
+        """A trigger fires once: new command schedules (relative times), joint moves,
+        payload; the integration restarts at ``t`` with the new inputs."""
+        self._triggers = [x for x in self._triggers if x is not trig]
+        inp = self._inp
+        y = self._sync_kinematic(t, y.copy())
+        for circuit, sched in trig.commands.items():
+            s = sched.shifted(t)
+            self._cmd_sched[circuit] = s
+            self._add_breaks(s.breakpoints())
+            inp = replace(inp, **{f"{circuit}_command": s})
+        if trig.arm:
+            a4, a5 = _kinematic_arm(inp, t)[4:]
+            for joint, move in trig.arm.items():
+                q, v, a = ((y[Q4], y[V4], a4) if joint == "boom" else (y[Q5], y[V5], a5))
+                prof = quintic_move(t, q, v, a, move.target, move.duration)
+                self._add_breaks(prof.breakpoints())
+                inp = replace(inp, **{f"{joint}_joint": prof})
+        detail = f"trigger {trig.name}"
+        if trig.payload_mass is not None and trig.payload_mass != inp.payload_mass:
+            detail += f"; payload {inp.payload_mass:g} kg -> {trig.payload_mass:g} kg"
+            inp = replace(inp, payload_mass=trig.payload_mass)
+        self._record("trigger", t, self._phase, self._phase, y, y, detail=detail)
+        self._inp = inp
+        self._begin_segment(t, y, self._phase, check_entry=True)
+
+    def _record(self, kind: str, t: float, before: Phase, after: Phase, y0: np.ndarray,
+                y1: np.ndarray, *, ke: tuple[float, float] | None = None,
+                detail: str = "") -> None:
+        if ke is None:
+            ke0 = mode_energy(self._ctx.plant, before, y0, self._inp.payload_mass)[0] \
+                if before in _MOVING else 0.0
+            ke1 = mode_energy(self._ctx.plant, after, y1, self._inp.payload_mass)[0] \
+                if after in _MOVING else ke0
+            ke = (ke0, ke1)
+        self._events.append(HybridEvent(
+            t=float(t), kind=kind, phase_before=before, phase_after=after,
+            velocities_before=(float(y0[W]), float(y0[V4]), float(y0[V5])),
+            velocities_after=(float(y1[W]), float(y1[V4]), float(y1[V5])),
+            kinetic_energy_before=float(ke[0]), kinetic_energy_after=float(ke[1]),
+            base_tilt=float(y0[TILT]), detail=detail))
+
+    def _state_at(self, t: float, piece: _Piece, events: tuple[HybridEvent, ...]) -> SimState:
+        from .monitor import measures_at
+
+        ctx, inp = self._ctx, piece.inp
+        y = piece.y(t).copy()
+        q4, q5, v4, v5 = arm_state(ctx, inp, t, y)
+        y[Q4], y[Q5], y[V4], y[V5] = q4, q5, v4, v5
+        if piece.phase in (Phase.TIP_FRONT, Phase.TIP_REAR):
+            dy = rhs_tipping(piece.phase, ctx, inp, t, y)
+            a4, a5 = dy[V4], dy[V5]
+            if ctx.hyd is None:
+                D, b = ctx.plant.phase2(piece.phase, y[TILT], q4, q5, y[W], v4, v5,
+                                        inp.payload_mass)
+                acc = np.array([dy[W], a4, a5])
+                tau = D @ acc + b
+                tau4, tau5 = float(tau[1]), float(tau[2])
+            else:
+                tau4, tau5 = _hyd_rates(ctx, inp, t, y)[6:8]
+        elif piece.phase is Phase.STABLE:
+            a4, a5, tau4, tau5 = stable_accelerations(ctx, inp, t, y)
+        else:
+            a4 = a5 = 0.0
+            tau4 = tau5 = math.nan
+            if ctx.hyd is not None:
+                tau4, tau5 = _hyd_rates(ctx, inp, t, y)[6:8]
+        m = measures_at(ctx.plant, y[TILT], q4, q5, v4, v5, a4, a5, inp.payload_mass)
+        ub, us = inp.commands(t)
+        if ctx.hyd is not None:
+            pres = (y[PBI], y[PBO], y[PSI], y[PSO])
+        else:
+            pres = (math.nan,) * 4
+        return SimState(
+            t=t, phase=piece.phase, base_tilt=float(y[TILT]), boom_angle=float(q4),
+            stick_angle=float(q5), base_tilt_rate=float(y[W]), boom_rate=float(v4),
+            stick_rate=float(v5), boom_torque=float(tau4), stick_torque=float(tau5),
+            moment_front=m.moment_front, moment_rear=m.moment_rear,
+            energy_stability_front=m.energy_stability_front,
+            energy_stability_rear=m.energy_stability_rear,
+            force_angle_front=m.force_angle_front, force_angle_rear=m.force_angle_rear,
+            boom_p_in=float(pres[0]), boom_p_out=float(pres[1]), stick_p_in=float(pres[2]),
+            stick_p_out=float(pres[3]), boom_command=ub, stick_command=us,
+            payload_mass=inp.payload_mass, events=events)
+
+
+_MOVING = (Phase.STABLE, Phase.TIP_FRONT, Phase.TIP_REAR)
+
+
+def _select(m_f: float, m_r: float) -> Phase:
+    from .stability import select_phase
+
+    return select_phase(m_f, m_r)
+
+
+def _edge_name(phase: Phase) -> str:
+    return "front" if phase is Phase.TIP_FRONT else "rear"
+
+
+def _other(phase: Phase) -> Phase:
+    return Phase.TIP_REAR if phase is Phase.TIP_FRONT else Phase.TIP_FRONT
+
+
+def run_schedule(sim: Simulator, times: Sequence[float],
+                 callback: Callable[[SimState], None] | None = None) -> list[SimState]:
+    """Advance ``sim`` through ``times`` (s, increasing) and collect the states."""
+    out = []
+    for t in times:
+        s = sim.advance_to(t)
+        out.append(s)
+        if callback is not None:
+            callback(s)
+    return out
+
+
+_ = (field, Mapping, MoveTo)  # re-exported types used in annotations elsewhere

@@ -1,0 +1,579 @@
+"""Hydraulic actuation, eqs. (10)-(16): the open-centre valve of Fig. 5 driving a cylinder.
+
+Two independent circuits, boom (paper's q4) and stick (q5), each fed by its own pump section
+of constant flow ``Q_pump`` (a tandem pump, one section per circuit). State per circuit, all SI:
+
+- ``P_i`` (Pa): pressure of the *head* (cap) chamber, area ``A_i`` (the paper's inlet side);
+- ``P_o`` (Pa): pressure of the *rod* (annulus) chamber, area ``A_o`` (the paper's outlet side);
+- ``s`` (-): spool position in [-1, 1], first order: ``s_dot = (u - s) / tau_spool`` with the
+  command ``u`` clamped to [-1, 1].
+
+Signs. The cylinder extension ``X`` grows with the joint angle (``dX/dq > 0`` over the range, by
+the choice of the mounting geometry): a positive spool feeds the head side, extends the cylinder
+and *raises the boom* (q4 increases) or *opens the stick outward* (q5 increases, towards 0 from
+-130 deg). A negative spool feeds the rod side: boom down, stick curls in.
+
+Both signs with one set of equations. The valve has four metering edges, supply to head (PA),
+rod to tank (BT), supply to rod (PB) and head to tank (AT); PA and BT open for ``s > 0``, PB and
+AT for ``s < 0``, each area a function of ``max(+-s, 0)``. Eq. (10) is the PA (s > 0) or PB
+(s < 0) edge, eq. (11) the BT or AT edge, so for ``s < 0`` the paper's "inlet" is the rod side
+and its "outlet" the head side, with no branch in the code. The net flow into each chamber is
+the sum over the edges that touch it, and eqs. (13)-(14) are written for the head and rod
+chambers (``V_i = V_dead + A_i X``, ``V_o = V_dead + A_o (stroke - X)``).
+
+Supply pressure. ``P_s`` is *algebraic*: each evaluation solves the flow balance of eq. (12),
+``Q_pump = Q_e + Q_PA + Q_PB + Q_relief`` for ``P_s`` (safeguarded Newton on a monotone scalar
+function, bracketed in [min(P_tank, P_i, P_o), P_relief]). No extra stiff state is added.
+
+Bounds by physical means, no clipping of the state:
+
+- main relief valve on the supply line, opening linearly from ``relief_crack`` to pass the whole
+  pump flow at ``P_relief``: since every other supply outflow is >= 0, ``P_s <= P_relief``;
+- load-check valves in the PA and PB paths (no flow from a chamber back to the supply), so the
+  pump can never push a chamber above ``P_s``;
+- port relief valves from each chamber to tank, opening at ``P_relief`` with gain
+  ``port_relief_gain`` (m^3/s per Pa): an external or inertial load can push a chamber above
+  ``P_relief`` only by the override ``Q / port_relief_gain``;
+- anti-cavitation make-up check valves from tank into each chamber (orifice ``a_makeup``),
+  which hold the chamber pressure near ``P_tank`` when a running load empties it.
+
+Square roots are regularised, ``root(dp) = dp / (dp^2 + dp_lam^2)^(1/4)``: odd, smooth, equal
+to ``sign(dp) sqrt(|dp|)`` for ``|dp| >> dp_lam`` and linear (laminar) near zero, with bounded
+slope ``dp_lam^(-1/2)``, so the right-hand side is Lipschitz and never NaN.
+
+Cylinder end stops at ``X < 0`` and ``X > stroke``: a Hunt-Crossley spring-damper force
+``F = max(0, delta (k + c delta_dot))`` on the penetration ``delta`` (continuous at contact).
+
+Mounting geometry, eq. (16): ``L(q) = sqrt(a^2 + b^2 - 2 a b cos(q + phi))`` is the pin-to-pin
+length, ``X = L - L_min`` the extension and ``dX/dq = a b sin(q + phi) / L`` the moment arm (m).
+``tau = F dX/dq`` with ``F = P_i A_i - P_o A_o + F_stop`` (eq. (15)).
+
+Speed: the per-circuit functions take and return plain floats (``math``, no numpy) so that M4's
+integrator can call them from its right-hand side.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, NamedTuple
+
+from .errors import ModelValidityError
+from .yamlio import Source
+
+# -- parameters ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, slots=True)
+class CylinderParams:
+    """One actuator (``count`` equal cylinders in parallel) and its mounting geometry.
+
+    Lengths m, areas m^2, volumes m^3, angle rad, stiffness N/m, Hunt-Crossley damping
+    N s/m^2. ``A_i`` (head) and ``A_o`` (annulus) are totals over the ``count`` cylinders.
+    """
+
+    count: int
+    bore: float
+    rod: float
+    stroke: float
+    dead_volume: float
+    a: float
+    b: float
+    phi: float
+    retracted_length: float
+    stop_stiffness: float
+    stop_damping: float
+    A_i: float = field(init=False)
+    A_o: float = field(init=False)
+
+    def __post_init__(self) -> None:
+        head = self.count * math.pi / 4.0 * self.bore ** 2
+        object.__setattr__(self, "A_i", head)
+        object.__setattr__(self, "A_o", head - self.count * math.pi / 4.0 * self.rod ** 2)
+
+
+@dataclass(frozen=True, slots=True)
+class ValveParams:
+    """Open-centre spool valve (Fig. 5). Areas m^2, time s, ``overlap`` a fraction of stroke.
+
+    Metering areas are zero for ``|s| <= overlap`` then linear to ``a_i_max`` (supply to
+    port) and ``a_o_max`` (port to tank) at ``|s| = 1``; the bypass area falls linearly from
+    ``a_e_neutral`` at ``s = 0`` to zero at ``|s| = 1``.
+    """
+
+    a_i_max: float
+    a_o_max: float
+    a_e_neutral: float
+    overlap: float
+    tau_spool: float
+    a_makeup: float
+
+
+@dataclass(frozen=True, slots=True)
+class CircuitParams:
+    """One circuit: a valve and the cylinder it drives."""
+
+    name: str
+    cylinder: CylinderParams
+    valve: ValveParams
+
+
+@dataclass(frozen=True, slots=True)
+class HydraulicParams:
+    """Both circuits and what they share.
+
+    ``beta`` Pa, pressures Pa (gauge), ``Q_pump`` m^3/s per pump section (one section per
+    circuit), ``k`` the orifice coefficient Cd sqrt(2/rho) (m^1.5 kg^-0.5), ``dp_lam`` Pa,
+    ``port_relief_gain`` m^3/(s Pa).
+    """
+
+    boom: CircuitParams
+    stick: CircuitParams
+    beta: float
+    P_tank: float
+    P_relief: float
+    relief_crack: float
+    port_relief_gain: float
+    Q_pump: float
+    k: float
+    dp_lam: float
+
+
+# -- elementary pieces --------------------------------------------------------------------
+
+
+def reg_root(dp: float, dp_lam: float) -> float:
+    """Regularised signed square root ``dp / (dp^2 + dp_lam^2)^(1/4)`` (Pa^0.5)."""
+    return dp / math.sqrt(math.sqrt(dp * dp + dp_lam * dp_lam))
+
+
+def reg_root_slope(dp: float, dp_lam: float) -> float:
+    """Return d(reg_root)/d(dp) (Pa^-0.5), always > 0."""
+    w = dp * dp + dp_lam * dp_lam
+    return (0.5 * dp * dp + dp_lam * dp_lam) / (w * math.sqrt(math.sqrt(w)))
+
+
+def cylinder_kinematics(c: CylinderParams, q: float) -> tuple[float, float]:
+    """Extension ``X`` (m) and moment arm ``dX/dq`` (m/rad) at joint angle ``q`` (rad)."""
+    th = q + c.phi
+    ab = c.a * c.b
+    L = math.sqrt(c.a * c.a + c.b * c.b - 2.0 * ab * math.cos(th))
+    return L - c.retracted_length, ab * math.sin(th) / L
+
+
+def end_stop_force(c: CylinderParams, X: float, Xdot: float) -> float:
+    """Force (N, + extends) of the end stops at ``X < 0`` and ``X > stroke``."""
+    if X < 0.0:
+        d = -X
+        f = d * (c.stop_stiffness - c.stop_damping * Xdot)
+        return f if f > 0.0 else 0.0
+    if X > c.stroke:
+        d = X - c.stroke
+        f = d * (c.stop_stiffness + c.stop_damping * Xdot)
+        return -f if f > 0.0 else 0.0
+    return 0.0
+
+
+def valve_areas(v: ValveParams, s: float) -> tuple[float, float, float, float, float]:
+    """Orifice areas (m^2) ``(a_PA, a_BT, a_PB, a_AT, a_e)`` at spool position ``s``."""
+    m = abs(s)
+    if m > 1.0:
+        m = 1.0
+    g = (m - v.overlap) / (1.0 - v.overlap)
+    if g < 0.0:
+        g = 0.0
+    ai = v.a_i_max * g
+    ao = v.a_o_max * g
+    ae = v.a_e_neutral * (1.0 - m)
+    if s >= 0.0:
+        return ai, ao, 0.0, 0.0, ae
+    return 0.0, 0.0, ai, ao, ae
+
+
+def supply_pressure(h: HydraulicParams, a_PA: float, a_PB: float, a_e: float,
+                    P_i: float, P_o: float) -> float:
+    """Solve the supply-line flow balance (12) for ``P_s`` (Pa).
+
+    ``Q_pump = k a_e root(P_s - P_t) + k a_PA root+(P_s - P_i) + k a_PB root+(P_s - P_o)
+    + Q_relief(P_s)``, with ``root+`` the load-check valve (zero for negative drop). The
+    function is increasing in ``P_s``, negative at ``min(P_t, P_i, P_o)`` and >= 0 at
+    ``P_relief``, so a bracketed Newton iteration always converges.
+    """
+    k = h.k
+    lam = h.dp_lam
+    Pt = h.P_tank
+    Q = h.Q_pump
+    crack = h.relief_crack
+    g_rv = Q / (h.P_relief - crack)
+    lo = min(Pt, P_i, P_o)
+    hi = h.P_relief
+    # initial guess: turbulent drop over all open paths from their area-weighted pressure
+    asum = a_e + a_PA + a_PB
+    if asum > 0.0:
+        x = (a_e * Pt + a_PA * P_i + a_PB * P_o) / asum + (Q / (k * asum)) ** 2
+        if x >= hi:
+            x = hi  # on the relief: f >= 0 there and the slope is at least g_rv
+        elif x <= lo:
+            x = 0.5 * (lo + hi)
+    else:
+        x = crack + Q / g_rv  # dead-headed: all flow over the relief (= P_relief)
+        return x
+    for _ in range(60):
+        d = x - Pt
+        w = d * d + lam * lam
+        w4 = math.sqrt(math.sqrt(w))
+        f = a_e * d / w4
+        df = a_e * (0.5 * d * d + lam * lam) / (w * w4)
+        if a_PA > 0.0:
+            d = x - P_i
+            if d > 0.0:
+                w = d * d + lam * lam
+                w4 = math.sqrt(math.sqrt(w))
+                f += a_PA * d / w4
+                df += a_PA * (0.5 * d * d + lam * lam) / (w * w4)
+        if a_PB > 0.0:
+            d = x - P_o
+            if d > 0.0:
+                w = d * d + lam * lam
+                w4 = math.sqrt(math.sqrt(w))
+                f += a_PB * d / w4
+                df += a_PB * (0.5 * d * d + lam * lam) / (w * w4)
+        f = k * f - Q
+        df = k * df
+        if x > crack:
+            f += g_rv * (x - crack)
+            df += g_rv
+        if f > 0.0:
+            hi = x
+        elif f < 0.0:
+            lo = x
+        else:
+            return x
+        xn = x - f / df if df > 0.0 else 0.5 * (lo + hi)
+        if not lo < xn < hi:
+            xn = 0.5 * (lo + hi)
+        if abs(xn - x) <= 1e-9 * (abs(x) + 1.0):
+            return xn
+        x = xn
+    return x
+
+
+# -- the right-hand side ------------------------------------------------------------------
+
+
+class CircuitFlows(NamedTuple):
+    """Diagnostics of one circuit evaluation (SI). Flows m^3/s, positive in the named sense."""
+
+    P_s: float          # supply pressure, Pa
+    Q_e: float          # bypass flow supply -> tank (12)
+    Q_PA: float         # supply -> head
+    Q_PB: float         # supply -> rod
+    Q_AT: float         # head -> tank
+    Q_BT: float         # rod -> tank
+    Q_relief: float     # main relief supply -> tank
+    Q_port_i: float     # head port relief -> tank
+    Q_port_o: float     # rod port relief -> tank
+    Q_makeup_i: float   # tank -> head (anti-cavitation)
+    Q_makeup_o: float   # tank -> rod (anti-cavitation)
+    Q_net_i: float      # net flow into the head chamber
+    Q_net_o: float      # net flow into the rod chamber
+    X: float            # cylinder extension, m
+    Xdot: float         # cylinder speed, m/s
+    moment_arm: float   # dX/dq, m/rad
+    F: float            # cylinder force incl. end stops, N (15)
+    F_stop: float       # end-stop part of F, N
+
+
+def circuit_flows(p: CircuitParams, h: HydraulicParams, q: float, qdot: float, s: float,
+                  P_i: float, P_o: float) -> CircuitFlows:
+    """Return all flows and forces of one circuit (for tests and logging, not the RHS).
+
+    Joint ``q`` (rad), ``qdot`` (rad/s), spool ``s``, chamber pressures ``P_i`` (head) and
+    ``P_o`` (rod) in Pa. Same physics as :func:`circuit_derivatives`.
+    """
+    c = p.cylinder
+    k = h.k
+    lam = h.dp_lam
+    Pt = h.P_tank
+    a_PA, a_BT, a_PB, a_AT, a_e = valve_areas(p.valve, s)
+    P_s = supply_pressure(h, a_PA, a_PB, a_e, P_i, P_o)
+    Q_e = k * a_e * reg_root(P_s - Pt, lam)
+    Q_PA = k * a_PA * reg_root(P_s - P_i, lam) if P_s > P_i else 0.0
+    Q_PB = k * a_PB * reg_root(P_s - P_o, lam) if P_s > P_o else 0.0
+    Q_AT = k * a_AT * reg_root(P_i - Pt, lam)
+    Q_BT = k * a_BT * reg_root(P_o - Pt, lam)
+    Q_rv = h.Q_pump * (P_s - h.relief_crack) / (h.P_relief - h.relief_crack) \
+        if P_s > h.relief_crack else 0.0
+    Q_pi = h.port_relief_gain * (P_i - h.P_relief) if P_i > h.P_relief else 0.0
+    Q_po = h.port_relief_gain * (P_o - h.P_relief) if P_o > h.P_relief else 0.0
+    a_mk = p.valve.a_makeup
+    Q_mi = k * a_mk * reg_root(Pt - P_i, lam) if P_i < Pt else 0.0
+    Q_mo = k * a_mk * reg_root(Pt - P_o, lam) if P_o < Pt else 0.0
+    X, dXdq = cylinder_kinematics(c, q)
+    Xdot = dXdq * qdot
+    F_stop = end_stop_force(c, X, Xdot)
+    F = P_i * c.A_i - P_o * c.A_o + F_stop
+    return CircuitFlows(P_s, Q_e, Q_PA, Q_PB, Q_AT, Q_BT, Q_rv, Q_pi, Q_po, Q_mi, Q_mo,
+                        Q_PA - Q_AT - Q_pi + Q_mi, Q_PB - Q_BT - Q_po + Q_mo,
+                        X, Xdot, dXdq, F, F_stop)
+
+
+def circuit_derivatives(p: CircuitParams, h: HydraulicParams, q: float, qdot: float, s: float,
+                        P_i: float, P_o: float, u: float
+                        ) -> tuple[float, float, float, float, float]:
+    """Right-hand side of one circuit, eqs. (10)-(16).
+
+    Inputs: joint angle ``q`` (rad) and rate ``qdot`` (rad/s), spool ``s`` (-), head and rod
+    pressures ``P_i``, ``P_o`` (Pa), command ``u`` (clamped to [-1, 1]).
+    Returns ``(dP_i, dP_o, ds, tau, P_s)``: pressure rates (Pa/s), spool rate (1/s), joint
+    torque (N m, + increases q) and the supply pressure (Pa, a diagnostic).
+    """
+    c = p.cylinder
+    v = p.valve
+    k = h.k
+    lam = h.dp_lam
+    lam2 = lam * lam
+    Pt = h.P_tank
+    # valve areas (inlined valve_areas)
+    m = -s if s < 0.0 else s
+    if m > 1.0:
+        m = 1.0
+    g = (m - v.overlap) / (1.0 - v.overlap)
+    if g < 0.0:
+        g = 0.0
+    a_e = v.a_e_neutral * (1.0 - m)
+    P_s = 0.0
+    qi = 0.0  # net flow into the head chamber
+    qo = 0.0  # net flow into the rod chamber
+    if g > 0.0:
+        ai = v.a_i_max * g
+        ao = v.a_o_max * g
+        if s > 0.0:
+            P_s = supply_pressure(h, ai, 0.0, a_e, P_i, P_o)
+            d = P_s - P_i
+            if d > 0.0:
+                qi = k * ai * d / math.sqrt(math.sqrt(d * d + lam2))
+            d = P_o - Pt
+            qo = -k * ao * d / math.sqrt(math.sqrt(d * d + lam2))
+        else:
+            P_s = supply_pressure(h, 0.0, ai, a_e, P_i, P_o)
+            d = P_s - P_o
+            if d > 0.0:
+                qo = k * ai * d / math.sqrt(math.sqrt(d * d + lam2))
+            d = P_i - Pt
+            qi = -k * ao * d / math.sqrt(math.sqrt(d * d + lam2))
+    else:
+        P_s = supply_pressure(h, 0.0, 0.0, a_e, P_i, P_o)
+    if P_i > h.P_relief:
+        qi -= h.port_relief_gain * (P_i - h.P_relief)
+    elif P_i < Pt:
+        d = Pt - P_i
+        qi += k * v.a_makeup * d / math.sqrt(math.sqrt(d * d + lam2))
+    if P_o > h.P_relief:
+        qo -= h.port_relief_gain * (P_o - h.P_relief)
+    elif P_o < Pt:
+        d = Pt - P_o
+        qo += k * v.a_makeup * d / math.sqrt(math.sqrt(d * d + lam2))
+    # cylinder geometry (inlined cylinder_kinematics)
+    th = q + c.phi
+    ab = c.a * c.b
+    L = math.sqrt(c.a * c.a + c.b * c.b - 2.0 * ab * math.cos(th))
+    X = L - c.retracted_length
+    dXdq = ab * math.sin(th) / L
+    Xdot = dXdq * qdot
+    V_i = c.dead_volume + c.A_i * X
+    V_o = c.dead_volume + c.A_o * (c.stroke - X)
+    # within the end stops the volumes shrink by at most a few mm of penetration
+    if V_i < 0.5 * c.dead_volume:
+        V_i = 0.5 * c.dead_volume
+    if V_o < 0.5 * c.dead_volume:
+        V_o = 0.5 * c.dead_volume
+    dP_i = h.beta / V_i * (qi - c.A_i * Xdot)                      # (13)
+    dP_o = h.beta / V_o * (c.A_o * Xdot + qo)                      # (14), qo = -Q_o
+    F = P_i * c.A_i - P_o * c.A_o                                  # (15)
+    if X < 0.0 or X > c.stroke:
+        F += end_stop_force(c, X, Xdot)
+    if u > 1.0:
+        u = 1.0
+    elif u < -1.0:
+        u = -1.0
+    return dP_i, dP_o, (u - s) / v.tau_spool, F * dXdq, P_s        # (16)
+
+
+def derivatives(h: HydraulicParams, q4: float, q5: float, q4dot: float, q5dot: float,
+                y: tuple[float, ...] | list[float], u_boom: float, u_stick: float
+                ) -> tuple[float, float, float, float, float, float, float, float]:
+    """Both circuits. ``y = (P_i_boom, P_o_boom, s_boom, P_i_stick, P_o_stick, s_stick)``.
+
+    Returns the six state rates in the same order followed by the torques ``tau4``, ``tau5``
+    (N m) on the boom and stick joints.
+    """
+    b = circuit_derivatives(h.boom, h, q4, q4dot, y[2], y[0], y[1], u_boom)
+    t = circuit_derivatives(h.stick, h, q5, q5dot, y[5], y[3], y[4], u_stick)
+    return b[0], b[1], b[2], t[0], t[1], t[2], b[3], t[3]
+
+
+def actuator_torques(h: HydraulicParams, q4: float, q5: float, q4dot: float, q5dot: float,
+                     y: tuple[float, ...] | list[float]) -> tuple[float, float]:
+    """Joint torques (N m) from the pressures in ``y`` (layout of :func:`derivatives`)."""
+    out = []
+    for p, q, qd, Pi, Po in ((h.boom, q4, q4dot, y[0], y[1]), (h.stick, q5, q5dot, y[3], y[4])):
+        c = p.cylinder
+        X, dXdq = cylinder_kinematics(c, q)
+        F = Pi * c.A_i - Po * c.A_o + end_stop_force(c, X, dXdq * qd)
+        out.append(F * dXdq)
+    return out[0], out[1]
+
+
+def steady_state_pressures(p: CircuitParams, h: HydraulicParams, q: float,
+                           tau: float) -> tuple[float, float]:
+    """Return chamber pressures ``(P_i, P_o)`` (Pa) holding ``tau`` (N m) at rest, spool neutral.
+
+    With the spool in its overlap the chambers are closed, so any pair with the right force
+    holds; the unloaded chamber is put at ``P_tank`` (where it would settle through valve
+    leakage). Raises :class:`ModelValidityError` if the loaded chamber would need more than
+    ``P_relief`` (the port relief would open and the load would sink).
+    """
+    c = p.cylinder
+    X, dXdq = cylinder_kinematics(c, q)
+    F = tau / dXdq - end_stop_force(c, X, 0.0)
+    Pt = h.P_tank
+    if F >= Pt * (c.A_i - c.A_o):
+        P_o = Pt
+        P_i = (F + Pt * c.A_o) / c.A_i
+    else:
+        P_i = Pt
+        P_o = (Pt * c.A_i - F) / c.A_o
+    if max(P_i, P_o) > h.P_relief:
+        raise ModelValidityError(
+            f"{p.name} circuit cannot hold {tau:.4g} N m at q = {q:.4g} rad: needs "
+            f"{max(P_i, P_o) / 1e6:.4g} MPa > relief {h.P_relief / 1e6:.4g} MPa")
+    return P_i, P_o
+
+
+def stall_torque(p: CircuitParams, h: HydraulicParams, q: float, sign: int = 1) -> float:
+    """Return the largest static torque (N m) the relief pressure allows at ``q`` (rad).
+
+    ``sign`` +1 pushes the extending way (head at ``P_relief``), -1 the retracting way (rod
+    at ``P_relief``); the other chamber at ``P_tank``.
+    """
+    c = p.cylinder
+    _, dXdq = cylinder_kinematics(c, q)
+    if sign >= 0:
+        return (h.P_relief * c.A_i - h.P_tank * c.A_o) * dXdq
+    return -(h.P_relief * c.A_o - h.P_tank * c.A_i) * dXdq
+
+
+def check_stroke_covers(p: CircuitParams, q_min: float, q_max: float, *,
+                        src: Source | None = None, key: str = "hydraulics") -> None:
+    """Raise :class:`ConfigError` unless the stroke covers the joint range [q_min, q_max].
+
+    Angles in rad. Requires ``dX/dq > 0`` throughout, ``0 <= X(q_min)`` and
+    ``X(q_max) <= stroke``; the error names ``<key>.<circuit>.cylinder.<field>``.
+    """
+    src = src or Source()
+    full = f"{key}.{p.name}.cylinder"
+    c = p.cylinder
+    n = 64
+    for j in range(n + 1):
+        q = q_min + (q_max - q_min) * j / n
+        _, dXdq = cylinder_kinematics(c, q)
+        if dXdq <= 0.0:
+            raise src.error(f"{full}.phi", f"moment arm dX/dq must be > 0 over the joint range "
+                            f"[{q_min:g}, {q_max:g}] rad, got {dXdq:.4g} m at q = {q:.4g}")
+    X_lo, _ = cylinder_kinematics(c, q_min)
+    X_hi, _ = cylinder_kinematics(c, q_max)
+    if X_lo < 0.0:
+        raise src.error(f"{full}.retracted_length",
+                        f"joint lower limit {q_min:g} rad needs X = {X_lo:.4g} m < 0 "
+                        "(cylinder shorter than retracted)")
+    if X_hi > c.stroke:
+        raise src.error(f"{full}.stroke",
+                        f"joint upper limit {q_max:g} rad needs X = {X_hi:.4g} m > stroke "
+                        f"{c.stroke:g} m")
+
+
+# -- loading ------------------------------------------------------------------------------
+
+_TOP = ("beta", "P_tank", "P_relief", "relief_crack", "port_relief_gain", "Q_pump",
+        "orifice_coefficient", "dp_laminar", "boom", "stick")
+_CYL = ("count", "bore", "rod", "stroke", "dead_volume", "a", "b", "phi", "retracted_length",
+        "stop_stiffness", "stop_damping")
+_VALVE = ("a_i_max", "a_o_max", "a_e_neutral", "overlap", "tau_spool", "a_makeup")
+
+
+def _circuit(data: Any, src: Source, key: str, name: str) -> CircuitParams:
+    ckey = f"{key}.{name}"
+    d = src.mapping(data, ckey)
+    src.keys(d, ckey, required=("cylinder", "valve"))
+    ykey = f"{ckey}.cylinder"
+    cy = src.mapping(d["cylinder"], ykey)
+    src.keys(cy, ykey, required=_CYL)
+    count = cy["count"]
+    if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+        raise src.error(f"{ykey}.count", f"must be an integer >= 1, got {count!r}")
+    num = {n: src.number(cy, ykey, n, positive=True)
+           for n in _CYL if n not in ("count", "phi", "stop_damping")}
+    phi = src.number(cy, ykey, "phi", minimum=-2.0 * math.pi, maximum=2.0 * math.pi)
+    damping = src.number(cy, ykey, "stop_damping", minimum=0.0)
+    if num["rod"] >= num["bore"]:
+        raise src.error(f"{ykey}.rod", f"must be < bore {num['bore']:g}, got {num['rod']:g}")
+    a, b, Lr, stroke = num["a"], num["b"], num["retracted_length"], num["stroke"]
+    if Lr <= abs(a - b) or Lr + stroke >= a + b:
+        raise src.error(f"{ykey}.retracted_length",
+                        f"pin-to-pin length must stay inside (|a - b|, a + b) = "
+                        f"({abs(a - b):g}, {a + b:g}) m over the stroke, got "
+                        f"[{Lr:g}, {Lr + stroke:g}]")
+    if Lr <= stroke:
+        raise src.error(f"{ykey}.retracted_length",
+                        f"a cylinder's retracted length must exceed its stroke {stroke:g} m, "
+                        f"got {Lr:g}")
+    cyl = CylinderParams(count=count, bore=num["bore"], rod=num["rod"], stroke=stroke,
+                         dead_volume=num["dead_volume"], a=a, b=b, phi=phi,
+                         retracted_length=Lr, stop_stiffness=num["stop_stiffness"],
+                         stop_damping=damping)
+    vkey = f"{ckey}.valve"
+    va = src.mapping(d["valve"], vkey)
+    src.keys(va, vkey, required=_VALVE)
+    valve = ValveParams(
+        a_i_max=src.number(va, vkey, "a_i_max", positive=True),
+        a_o_max=src.number(va, vkey, "a_o_max", positive=True),
+        a_e_neutral=src.number(va, vkey, "a_e_neutral", positive=True),
+        overlap=src.number(va, vkey, "overlap", minimum=0.0, maximum=0.95),
+        tau_spool=src.number(va, vkey, "tau_spool", positive=True),
+        a_makeup=src.number(va, vkey, "a_makeup", positive=True),
+    )
+    return CircuitParams(name=name, cylinder=cyl, valve=valve)
+
+
+def hydraulics_from_mapping(mapping: Any, src: Source | None = None, key: str = "hydraulics"
+                            ) -> HydraulicParams:
+    """Validate the ``hydraulics:`` mapping of a machine file into :class:`HydraulicParams`.
+
+    Raises :class:`ConfigError` naming file, key, line and rule for unknown or missing keys,
+    wrong types, non-positive values, ``overlap`` outside [0, 0.95], ``rod >= bore``, an
+    impossible mounting triangle, or pressures out of order
+    (``0 <= P_tank < relief_crack < P_relief``).
+    """
+    src = src or Source()
+    d = src.mapping(mapping, key)
+    src.keys(d, key, required=_TOP)
+    P_tank = src.number(d, key, "P_tank", minimum=0.0)
+    P_relief = src.number(d, key, "P_relief", positive=True)
+    crack = src.number(d, key, "relief_crack", positive=True)
+    if not P_tank < crack:
+        raise src.error(f"{key}.relief_crack", f"must be > P_tank {P_tank:g}, got {crack:g}")
+    if not crack < P_relief:
+        raise src.error(f"{key}.relief_crack", f"must be < P_relief {P_relief:g}, got {crack:g}")
+    return HydraulicParams(
+        boom=_circuit(d["boom"], src, key, "boom"),
+        stick=_circuit(d["stick"], src, key, "stick"),
+        beta=src.number(d, key, "beta", positive=True),
+        P_tank=P_tank,
+        P_relief=P_relief,
+        relief_crack=crack,
+        port_relief_gain=src.number(d, key, "port_relief_gain", positive=True),
+        Q_pump=src.number(d, key, "Q_pump", positive=True),
+        k=src.number(d, key, "orifice_coefficient", positive=True),
+        dp_lam=src.number(d, key, "dp_laminar", positive=True),
+    )

@@ -1,0 +1,143 @@
+"""The base striking the ground: plastic impact (A13) and the reset map of algorithm step 5.
+
+(A13), with the inverse that eqs. (6) and (9) lose in print (NOTES.md):
+
+    dq = D^-1 J^T (J D^-1 J^T)^-1 dx_b,   dx_b = -J v_before   (plastic: J v_after = 0),
+
+the D-orthogonal projection of v_before onto the constraint's null space, so kinetic energy
+never increases. :func:`base_impact` applies it to a base that turned on edge A (phase 2) and
+comes back to tilt 0 so that edge B strikes the ground: the phase-2 state is mapped to the
+five-link state (edge A at the ground origin, at rest), J is eq. (8) for point B, and step 5
+decides what follows:
+
+- the base rate after the impact is negligible (``machine.impact.rest_rate_tolerance``) or edge
+  A would move into the ground: the machine rests on both edges (phase 1). The two-edge plastic
+  impact (q1, q2, q3 rates all zero) gives the arm rates; since its constraint space lies inside
+  the one-edge space, projecting v_before directly equals projecting the one-edge result.
+- otherwise it turns on edge B (rocking), with the phase-2 state of the other edge.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .dynamics import edge_b_offset
+from .kinematics import FRONT, check_edge, other_edge
+from .params import Machine
+from .planar import five_link_model
+from .stability import Phase
+
+__all__ = [
+    "ImpactResult",
+    "base_impact",
+    "edge_b_jacobian",
+    "plastic_impact",
+    "plastic_impulse",
+]
+
+
+def plastic_impulse(d: np.ndarray, j: np.ndarray,
+                    v_before: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(v_after, lambda): (A13) for a plastic impact, and the contact impulse (N s).
+
+    d: (n, n) mass matrix, j: (m, n) contact Jacobian of full row rank, v_before: (n,).
+    The generalized impulse is J^T lambda = D (v_after - v_before).
+    """
+    d = np.asarray(d, dtype=float)
+    j = np.atleast_2d(np.asarray(j, dtype=float))
+    v = np.asarray(v_before, dtype=float)
+    dinv_jt = np.linalg.solve(d, j.T)
+    lam = np.linalg.solve(j @ dinv_jt, -(j @ v))
+    return v + dinv_jt @ lam, lam
+
+
+def plastic_impact(d: np.ndarray, j: np.ndarray, v_before: np.ndarray) -> np.ndarray:
+    """v_after = v_before + D^-1 J^T (J D^-1 J^T)^-1 (-J v_before), eq. (A13)."""
+    return plastic_impulse(d, j, v_before)[0]
+
+
+def edge_b_jacobian(machine: Machine, edge_a: str, q3: float) -> np.ndarray:
+    """J (2 x 5) of edge B in the five-link model, eq. (8) in signed form for either edge A.
+
+    With B - A = (lx, ly) in frame 3: x_b = q1 + lx cos q3 - ly sin q3,
+    y_b = q2 + lx sin q3 + ly cos q3 (eq. (7) with l1 = lx, ly = 0 for A the rear edge).
+    """
+    lx, ly = edge_b_offset(machine, edge_a)
+    c, s = math.cos(q3), math.sin(q3)
+    return np.array([[1.0, 0.0, -lx * s - ly * c, 0.0, 0.0],
+                     [0.0, 1.0, lx * c - ly * s, 0.0, 0.0]])
+
+
+@dataclass(frozen=True, eq=False)
+class ImpactResult:
+    """What an impact of edge B did.
+
+    Five-link velocities (q1..q5 rates) before and after, the generalized impulse D dq (N s,
+    N m s), the contact impulse lambda at edge B (N s, ground x and y; three components,
+    edge A x, y then the base rotation, when the machine comes to rest on both edges), the
+    kinetic energies (J), and what follows: ``phase`` with its model's state ``q``, ``v``
+    (phase 1: (q4, q5); phase 2: (q3, q4, q5) about ``pivot_edge``).
+    """
+
+    edge_a: str
+    edge_b: str
+    v_before: np.ndarray
+    v_after: np.ndarray
+    impulse: np.ndarray
+    contact_impulse: np.ndarray
+    kinetic_energy_before: float
+    kinetic_energy_after: float
+    phase: Phase
+    pivot_edge: str | None
+    q: tuple[float, ...]
+    v: tuple[float, ...]
+    rests: bool
+
+
+def base_impact(machine: Machine, edge_a: str, q: Sequence[float], v: Sequence[float],
+                payload_mass: float, *, rest_rate_tolerance: float | None = None) -> ImpactResult:
+    """Reset map of a phase-2 base (turning on ``edge_a``) whose edge B hits the ground.
+
+    q = (q3, q4, q5) (rad), v = their rates (rad/s) of the phase-2 model about ``edge_a``, at
+    the impact (q3 about 0). Returns the post-impact phase and state (algorithm step 5).
+    """
+    check_edge(edge_a)
+    edge_b = other_edge(edge_a)
+    tol = machine.impact.rest_rate_tolerance if rest_rate_tolerance is None \
+        else float(rest_rate_tolerance)
+    q3, q4, q5 = (float(x) for x in q)
+    qf = [0.0, 0.0, q3, q4, q5]
+    vf = np.array([0.0, 0.0, float(v[0]), float(v[1]), float(v[2])])
+    model = five_link_model(machine, edge_a, payload_mass)
+    d = model.mass_matrix(qf)
+    jb = edge_b_jacobian(machine, edge_a, q3)
+    v_one, lam_one = plastic_impulse(d, jb, vf)
+    ke_before = 0.5 * float(vf @ d @ vf)
+
+    w3 = float(v_one[2])
+    # edge A's normal velocity after turning on B: up (> 0) means the base lifts edge A
+    a_normal = float(v_one[1])
+    rests = abs(w3) < tol or a_normal < 0.0
+    if rests:
+        jab = np.eye(5)[:3]
+        v_after, lam = plastic_impulse(d, jab, vf)
+        v_after[:3] = 0.0  # exactly zero (they are to rounding)
+        phase = Phase.STABLE
+        pivot: str | None = None
+        state_q: tuple[float, ...] = (q4, q5)
+        state_v: tuple[float, ...] = (float(v_after[3]), float(v_after[4]))
+    else:
+        v_after, lam = v_one, lam_one
+        phase = Phase.TIP_FRONT if edge_b == FRONT else Phase.TIP_REAR
+        pivot = edge_b
+        state_q = (q3, q4, q5)
+        state_v = (w3, float(v_after[3]), float(v_after[4]))
+    ke_after = 0.5 * float(v_after @ d @ v_after)
+    return ImpactResult(edge_a=edge_a, edge_b=edge_b, v_before=vf, v_after=v_after,
+                        impulse=d @ (v_after - vf), contact_impulse=lam,
+                        kinetic_energy_before=ke_before, kinetic_energy_after=ke_after,
+                        phase=phase, pivot_edge=pivot, q=state_q, v=state_v, rests=rests)

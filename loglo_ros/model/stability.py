@@ -1,0 +1,207 @@
+"""Edge moments, the phase criterion (19) and the overturn angle.
+
+The manipulator (boom, stick, payload) pushes on the base at the boom pivot with a force
+(F_x, F_y) and a torque tau (Fig. 6), all in frame 3 (x3 forward, y3 up, counter-clockwise
+positive). :func:`interaction_wrench` computes them exactly by Newton-Euler on the two arm
+links; tau is the arm's whole moment about the pivot on the base, i.e. the boom actuator's
+reaction (the pin itself carries no moment), tau = -tau_boom.
+
+The moment about an edge e = (x_e, y_e) of everything acting on the base except the ground is
+(NOTES.md, general form of (17)-(18))
+
+    M_e = tau + (c_base - e) x (m_base g3) + (0 - e) x F,
+
+which on level ground is M_e = tau + w_base (x_e - x_cg) - F_x d3 - F_y x_e. Resting on both
+edges, M_f = l1 N_r and M_r = -l1 N_f with N the normal reactions, hence (19): stable when
+M_f > 0 and M_r < 0.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from collections.abc import Sequence
+from typing import NamedTuple
+
+from .dynamics import folded_stick
+from .kinematics import FRONT, base_gravity, check_edge
+from .params import Machine
+
+__all__ = [
+    "Phase",
+    "Wrench",
+    "centre_of_gravity",
+    "edge_moments",
+    "interaction_wrench",
+    "is_overturned",
+    "moments",
+    "pivot_acceleration",
+    "select_phase",
+    "static_moments",
+    "tipping_angle",
+]
+
+
+class Phase(enum.Enum):
+    """The discrete mode of the machine (docs/architecture.md)."""
+
+    STABLE = "stable"          # phase 1: resting on both edges, n = 2
+    TIP_REAR = "tip_rear"      # phase 2a: turning on the rear edge, n = 3
+    TIP_FRONT = "tip_front"    # phase 2b: turning on the front edge, n = 3
+    BOTH_LIFT = "both_lift"    # M_f < 0 < M_r: the arm lifts the base off both edges
+    OVERTURNED = "overturned"  # past the tipping angle, no recovery
+
+
+class Wrench(NamedTuple):
+    """Force (N) and torque (N m) the manipulator exerts on the base at the pivot, frame 3."""
+
+    fx: float
+    fy: float
+    tau: float
+
+
+def interaction_wrench(machine: Machine, q4: float, q5: float, v4: float, v5: float,
+                       a4: float, a5: float, payload_mass: float, g3: Sequence[float], *,
+                       base_rate: float = 0.0, base_acc: float = 0.0,
+                       pivot_acc: Sequence[float] = (0.0, 0.0)) -> Wrench:
+    """Newton-Euler on boom and stick (payload folded into the stick), exact.
+
+    q4, q5 (rad), v4, v5 (rad/s), a4, a5 (rad/s^2): arm angles, rates and accelerations
+    relative to the base; g3 (m/s^2): gravity in frame 3 (includes tilt and slope, see
+    :func:`kinematics.base_gravity`). When the base itself moves (phase 2), base_rate and
+    base_acc are dq3/dt, d2q3/dt2 (counter-clockwise, = -tilt rate) and pivot_acc the pivot's
+    acceleration in frame-3 components (:func:`pivot_acceleration`); the defaults are a base
+    at rest.
+    """
+    boom = machine.boom
+    stick = folded_stick(machine, payload_mass)
+    la, lb = machine.a4, machine.a5
+    c4, s4 = math.cos(q4), math.sin(q4)
+    c45, s45 = math.cos(q4 + q5), math.sin(q4 + q5)
+    w4 = base_rate + v4
+    w5 = w4 + v5
+    al4 = base_acc + a4
+    al5 = al4 + a5
+    # boom centre from the pivot; stick pivot; stick centre from the stick pivot
+    bx, by = la + boom.cg[0], boom.cg[1]
+    r4x, r4y = c4 * bx - s4 * by, s4 * bx + c4 * by
+    p5x, p5y = c4 * la, s4 * la
+    sx, sy = lb + stick.cg[0], stick.cg[1]
+    r5x, r5y = c45 * sx - s45 * sy, s45 * sx + c45 * sy
+    a0x, a0y = pivot_acc[0], pivot_acc[1]
+    w4s = w4 * w4
+    w5s = w5 * w5
+    ac4x = a0x - al4 * r4y - w4s * r4x
+    ac4y = a0y + al4 * r4x - w4s * r4y
+    ap5x = a0x - al4 * p5y - w4s * p5x
+    ap5y = a0y + al4 * p5x - w4s * p5y
+    ac5x = ap5x - al5 * r5y - w5s * r5x
+    ac5y = ap5y + al5 * r5x - w5s * r5y
+    gx, gy = g3[0], g3[1]
+    m4, m5 = boom.mass, stick.mass
+    f4x, f4y = m4 * (ac4x - gx), m4 * (ac4y - gy)   # net force the boom needs
+    f5x, f5y = m5 * (ac5x - gx), m5 * (ac5y - gy)   # net force the stick needs
+    c5x, c5y = p5x + r5x, p5y + r5y
+    moment = (r4x * f4y - r4y * f4x + boom.inertia * al4
+              + c5x * f5y - c5y * f5x + stick.inertia * al5)
+    return Wrench(-(f4x + f5x), -(f4y + f5y), -moment)
+
+
+def pivot_acceleration(machine: Machine, edge: str, base_rate: float,
+                       base_acc: float) -> tuple[float, float]:
+    """Acceleration (m/s^2, frame-3 components) of the boom pivot of a base turning on ``edge``.
+
+    base_rate, base_acc: dq3/dt (rad/s), d2q3/dt2 (rad/s^2), counter-clockwise.
+    """
+    e = machine.edges.front if check_edge(edge) == FRONT else machine.edges.rear
+    rx, ry = -e[0], -e[1]
+    w2 = base_rate * base_rate
+    return (-base_acc * ry - w2 * rx, base_acc * rx - w2 * ry)
+
+
+def edge_moments(machine: Machine, wrench: Wrench, g3: Sequence[float]) -> tuple[float, float]:
+    """(M_f, M_r) in N m: moments about the front and rear edges of the base's loads.
+
+    g3: gravity in frame 3 (m/s^2); on level ground at rest this is (17)-(18) with reading B's
+    edges.
+    """
+    mb = machine.base.mass
+    cx, cy = machine.base.cg
+    wx, wy = mb * g3[0], mb * g3[1]
+    fx, fy, tau = wrench
+
+    def about(e: tuple[float, float]) -> float:
+        ex, ey = e
+        return tau + (cx - ex) * wy - (cy - ey) * wx + (-ex) * fy - (-ey) * fx
+
+    return about(machine.edges.front), about(machine.edges.rear)
+
+
+def moments(machine: Machine, q4: float, q5: float, v4: float, v5: float, a4: float,
+            a5: float, payload_mass: float, *, slope: float = 0.0,
+            base_tilt: float = 0.0) -> tuple[float, float]:
+    """(M_f, M_r) for a base at rest at ``base_tilt`` on ``slope`` with the arm moving."""
+    g3 = base_gravity(machine.gravity, slope, base_tilt)
+    w = interaction_wrench(machine, q4, q5, v4, v5, a4, a5, payload_mass, g3)
+    return edge_moments(machine, w, g3)
+
+
+def static_moments(machine: Machine, q4: float, q5: float, payload_mass: float, *,
+                   slope: float = 0.0, base_tilt: float = 0.0) -> tuple[float, float]:
+    """(M_f, M_r) with the arm at rest."""
+    return moments(machine, q4, q5, 0.0, 0.0, 0.0, 0.0, payload_mass, slope=slope,
+                   base_tilt=base_tilt)
+
+
+def select_phase(moment_front: float, moment_rear: float) -> Phase:
+    """Criterion (19) plus BOTH_LIFT; a moment exactly at 0 counts as still resting."""
+    front_down = moment_front >= 0.0
+    rear_down = moment_rear <= 0.0
+    if front_down and rear_down:
+        return Phase.STABLE
+    if front_down:
+        return Phase.TIP_REAR
+    if rear_down:
+        return Phase.TIP_FRONT
+    return Phase.BOTH_LIFT
+
+
+def centre_of_gravity(machine: Machine, q4: float, q5: float,
+                      payload_mass: float) -> tuple[float, float, float]:
+    """Total centre of gravity (x, y) in frame 3 (m) and total mass (kg): base+arm+payload."""
+    boom = machine.boom
+    stick = folded_stick(machine, payload_mass)
+    la, lb = machine.a4, machine.a5
+    c4, s4 = math.cos(q4), math.sin(q4)
+    c45, s45 = math.cos(q4 + q5), math.sin(q4 + q5)
+    bx, by = la + boom.cg[0], boom.cg[1]
+    sx, sy = lb + stick.cg[0], stick.cg[1]
+    pts = (
+        (machine.base.mass, machine.base.cg[0], machine.base.cg[1]),
+        (boom.mass, c4 * bx - s4 * by, s4 * bx + c4 * by),
+        (stick.mass, c4 * la + c45 * sx - s45 * sy, s4 * la + s45 * sx + c45 * sy),
+    )
+    mt = sum(p[0] for p in pts)
+    return (sum(p[0] * p[1] for p in pts) / mt, sum(p[0] * p[2] for p in pts) / mt, mt)
+
+
+def tipping_angle(machine: Machine, q4: float, q5: float, payload_mass: float, edge: str, *,
+                  slope: float = 0.0) -> float:
+    """The base tilt (rad) at which the total centre of gravity is over ``edge`` along gravity.
+
+    For the front edge the base overturns for base_tilt beyond this (usually a positive angle),
+    for the rear edge below it (usually negative). Frame 3 turns by -tilt from the ground, and
+    "up" in frame 3 points at angle pi/2 + tilt - slope, so the centre c is over the edge e when
+    atan2(c - e) = pi/2 + tilt - slope.
+    """
+    e = machine.edges.front if check_edge(edge) == FRONT else machine.edges.rear
+    cx, cy, _ = centre_of_gravity(machine, q4, q5, payload_mass)
+    ang = math.atan2(cy - e[1], cx - e[0]) - 0.5 * math.pi + slope
+    return math.atan2(math.sin(ang), math.cos(ang))
+
+
+def is_overturned(machine: Machine, q4: float, q5: float, payload_mass: float, edge: str,
+                  base_tilt: float, *, slope: float = 0.0) -> bool:
+    """True when the base turning on ``edge`` has passed its tipping angle."""
+    limit = tipping_angle(machine, q4, q5, payload_mass, edge, slope=slope)
+    return base_tilt > limit if check_edge(edge) == FRONT else base_tilt < limit

@@ -1,0 +1,614 @@
+"""Pure logic of the monitor node: input validation, warning latch, state, staleness.
+
+Nothing here imports ROS. Messages are read duck-typed (``msg.header.stamp.sec``,
+``msg.name``, ``msg.position``...), so the same code validates rclpy messages, the
+embedded runtime's and test doubles.
+
+A real machine's topics are not as tidy as the simulator's. Every JointState / Imu /
+Float64 sample goes through a validator that either returns a clean sample (SI, radians,
+stamp in seconds) or a :class:`Rejection` naming the field and what was wrong, so the node
+can drop it with one clear log line and count it by kind in ``/diagnostics``.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+#: Rejection kinds, in the order they are checked; counted per kind in diagnostics.
+REJECTION_KINDS = (
+    "missing_joint",
+    "duplicate_name",
+    "length_mismatch",
+    "non_finite",
+    "bad_quaternion",
+    "time_backwards",
+    "duplicate_stamp",
+    "future_stamp",
+)
+
+
+@dataclass(frozen=True)
+class Rejection:
+    """Why a sample was dropped.
+
+    ``kind`` is one of REJECTION_KINDS, ``field`` the message field at fault and ``detail``
+    a human-readable account.
+    """
+
+    kind: str
+    field: str
+    detail: str
+
+    def describe(self, topic: str) -> str:
+        """The log line: ``<topic>: dropped sample: <field>: <detail>``."""
+        return f"{topic}: dropped sample: {self.field}: {self.detail}"
+
+
+@dataclass(frozen=True)
+class JointSample:
+    """A validated JointState.
+
+    Stamp (s), arm angles (rad), rates (rad/s) when the message carried velocities, the
+    base tilt (rad) when it carried ``base_joint``, and the names that were ignored because
+    they are not mapped.
+    """
+
+    t: float
+    boom_angle: float
+    stick_angle: float
+    boom_rate: float | None
+    stick_rate: float | None
+    base_tilt: float | None
+    unknown: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class TiltSample:
+    """A validated base tilt (rad, + forward over the front edge) with its stamp (s).
+
+    ``rate`` (rad/s) when the source gives it (the IMU).
+    """
+
+    t: float
+    base_tilt: float
+    rate: float | None = None
+
+
+def stamp_seconds(header: Any) -> float:
+    """``header.stamp`` as float seconds."""
+    return float(header.stamp.sec) + 1e-9 * float(header.stamp.nanosec)
+
+
+class StampOrder:
+    """Rejects stamps that go backwards, repeat, or lie far ahead of the receiver's clock.
+
+    A publisher that restarts (a rosbag loop, a simulator reset that rewinds time) would
+    otherwise be dropped for ever: after ``restart_after`` consecutive samples behind the
+    last accepted stamp, the new time base is accepted and :attr:`restarted` says so once.
+    """
+
+    def __init__(self, *, max_future: float = 0.5, restart_after: int = 5) -> None:
+        self.max_future = float(max_future)
+        self.restart_after = int(restart_after)
+        self.last: float | None = None
+        self._behind = 0
+        self.restarted = False
+
+    def check(self, t: float, now: float | None, fieldname: str = "header.stamp"
+              ) -> Rejection | None:
+        """None if ``t`` (s) may be accepted; the caller then calls :meth:`accept`."""
+        self.restarted = False
+        if not math.isfinite(t):
+            return Rejection("non_finite", fieldname, f"stamp is {t}")
+        if now is not None and t > now + self.max_future:
+            return Rejection("future_stamp", fieldname,
+                             f"{t:.6f} s is {t - now:.3f} s ahead of the clock "
+                             f"({now:.6f} s; limit {self.max_future} s)")
+        if self.last is not None:
+            if t == self.last:
+                self._behind = 0
+                hint = " (stamp unset?)" if t == 0.0 else ""
+                return Rejection("duplicate_stamp", fieldname,
+                                 f"{t:.9f} s repeats the previous sample's stamp{hint}")
+            if t < self.last:
+                self._behind += 1
+                if self._behind < self.restart_after:
+                    return Rejection("time_backwards", fieldname,
+                                     f"{t:.6f} s is before the previous sample "
+                                     f"({self.last:.6f} s)")
+                self.restarted = True
+        return None
+
+    def accept(self, t: float) -> None:
+        """Record ``t`` as the newest accepted stamp."""
+        self.last = t
+        self._behind = 0
+
+
+class JointStateValidator:
+    """Checks a sensor_msgs/JointState and extracts the mapped joints.
+
+    Args:
+        boom_joint, stick_joint: the names of the boom (q4) and stick (q5) joints in the
+            machine's JointState (parameters of the node).
+        base_joint: name of a base tilt joint, read when present (the simulator sends it).
+        max_future: stamps more than this many seconds ahead of the clock are dropped.
+    """
+
+    def __init__(self, *, boom_joint: str = "boom", stick_joint: str = "stick",
+                 base_joint: str = "base_tilt", max_future: float = 0.5,
+                 restart_after: int = 5) -> None:
+        if boom_joint == stick_joint:
+            raise ValueError(f"boom_joint and stick_joint must differ, both are {boom_joint!r}")
+        self.boom_joint = boom_joint
+        self.stick_joint = stick_joint
+        self.base_joint = base_joint
+        self.order = StampOrder(max_future=max_future, restart_after=restart_after)
+
+    def check(self, msg: Any, now: float | None) -> JointSample | Rejection:
+        """Validate ``msg``; on success the stamp is recorded as the newest."""
+        names = list(msg.name)
+        pos = list(msg.position)
+        vel = list(msg.velocity)
+        eff = list(msg.effort)
+        seen: set[str] = set()
+        for n in names:
+            if n in seen:
+                return Rejection("duplicate_name", "name", f"joint {n!r} appears twice")
+            seen.add(n)
+        for need in (self.boom_joint, self.stick_joint):
+            if need not in seen:
+                return Rejection("missing_joint", "name",
+                                 f"no joint named {need!r} (got {names}); set the "
+                                 f"boom_joint/stick_joint parameters to the machine's names")
+        if len(pos) != len(names):
+            return Rejection("length_mismatch", "position",
+                             f"{len(pos)} positions for {len(names)} names")
+        for fld, arr in (("velocity", vel), ("effort", eff)):
+            if arr and len(arr) != len(names):
+                return Rejection("length_mismatch", fld,
+                                 f"{len(arr)} values for {len(names)} names "
+                                 f"(must be empty or one per name)")
+        idx = {n: i for i, n in enumerate(names)}
+        mapped = [self.boom_joint, self.stick_joint]
+        if self.base_joint in idx:
+            mapped.append(self.base_joint)
+        for n in mapped:
+            i = idx[n]
+            if not math.isfinite(pos[i]):
+                return Rejection("non_finite", f"position[{i}]", f"joint {n!r} is {pos[i]}")
+            if vel and not math.isfinite(vel[i]):
+                return Rejection("non_finite", f"velocity[{i}]", f"joint {n!r} is {vel[i]}")
+        t = stamp_seconds(msg.header)
+        rej = self.order.check(t, now)
+        if rej is not None:
+            return rej
+        self.order.accept(t)
+        ib, i_s = idx[self.boom_joint], idx[self.stick_joint]
+        ibase = idx.get(self.base_joint)
+        known = set(mapped)
+        return JointSample(
+            t=t,
+            boom_angle=float(pos[ib]),
+            stick_angle=float(pos[i_s]),
+            boom_rate=float(vel[ib]) if vel else None,
+            stick_rate=float(vel[i_s]) if vel else None,
+            base_tilt=float(pos[ibase]) if ibase is not None else None,
+            unknown=tuple(n for n in names if n not in known),
+        )
+
+
+def pitch_from_quaternion(x: float, y: float, z: float, w: float) -> float:
+    """Rotation about +y (rad) of a quaternion, ZYX (yaw-pitch-roll) convention.
+
+    With ROS axes (x forward, z up) a positive pitch about +y turns the nose down.
+    """
+    s = 2.0 * (w * y - z * x)
+    return math.asin(max(-1.0, min(1.0, s)))
+
+
+class ImuTiltValidator:
+    """Base tilt from a sensor_msgs/Imu orientation.
+
+    The IMU orientation is the base attitude relative to gravity, which includes the ground
+    slope: pitch = base_tilt - slope (slope > 0 facing uphill turns the nose up, i.e. a
+    negative pitch; base_tilt > 0 tips the nose down). So base_tilt = pitch + slope.
+    """
+
+    def __init__(self, *, slope: float = 0.0, max_future: float = 0.5,
+                 norm_tolerance: float = 0.01, restart_after: int = 5) -> None:
+        self.slope = float(slope)
+        self.norm_tolerance = float(norm_tolerance)
+        self.order = StampOrder(max_future=max_future, restart_after=restart_after)
+
+    def check(self, msg: Any, now: float | None) -> TiltSample | Rejection:
+        """Validate ``msg``; on success the stamp is recorded as the newest."""
+        q = msg.orientation
+        quat = (float(q.x), float(q.y), float(q.z), float(q.w))
+        for name, v in zip("xyzw", quat, strict=True):
+            if not math.isfinite(v):
+                return Rejection("non_finite", f"orientation.{name}", f"is {v}")
+        cov = list(msg.orientation_covariance)
+        if cov and cov[0] == -1.0:
+            return Rejection("bad_quaternion", "orientation_covariance[0]",
+                             "is -1: the IMU reports no orientation")
+        norm = math.sqrt(sum(v * v for v in quat))
+        if abs(norm - 1.0) > self.norm_tolerance:
+            return Rejection("bad_quaternion", "orientation",
+                             f"quaternion norm {norm:.4f}, expected 1 +- {self.norm_tolerance}")
+        wy = float(msg.angular_velocity.y)
+        if not math.isfinite(wy):
+            return Rejection("non_finite", "angular_velocity.y", f"is {wy}")
+        t = stamp_seconds(msg.header)
+        rej = self.order.check(t, now)
+        if rej is not None:
+            return rej
+        self.order.accept(t)
+        x, y, z, w = (v / norm for v in quat)
+        return TiltSample(t=t, base_tilt=pitch_from_quaternion(x, y, z, w) + self.slope,
+                          rate=wy)
+
+
+def check_float(value: Any, fieldname: str = "data") -> float | Rejection:
+    """A std_msgs/Float64 payload: finite or a Rejection."""
+    v = float(value)
+    if not math.isfinite(v):
+        return Rejection("non_finite", fieldname, f"is {v}")
+    return v
+
+
+class WarningLatch:
+    """The tip-over warning with hysteresis.
+
+    Raised when the front margin (M_f) falls below ``front_threshold`` or the rear margin
+    (-M_r) below ``rear_threshold`` (N m); cleared only when both are above their threshold
+    plus ``hysteresis`` (N m), so a margin hovering at the threshold does not chatter.
+    """
+
+    def __init__(self, *, front_threshold: float, rear_threshold: float,
+                 hysteresis: float) -> None:
+        if hysteresis < 0.0:
+            raise ValueError(f"hysteresis must be >= 0 N m, got {hysteresis}")
+        self.front_threshold = float(front_threshold)
+        self.rear_threshold = float(rear_threshold)
+        self.hysteresis = float(hysteresis)
+        self.raised = False
+
+    def update(self, front_margin: float, rear_margin: float) -> bool:
+        """Feed the margins (N m, positive when stable); return the latched warning."""
+        if front_margin < self.front_threshold or rear_margin < self.rear_threshold:
+            self.raised = True
+        elif (front_margin >= self.front_threshold + self.hysteresis
+              and rear_margin >= self.rear_threshold + self.hysteresis):
+            self.raised = False
+        return self.raised
+
+
+class MonitorState(str, enum.Enum):
+    """Values of ``tipover/state``."""
+
+    STABLE = "stable"
+    WARNING = "warning"
+    TIPPING_FRONT = "tipping_front"
+    TIPPING_REAR = "tipping_rear"
+    OVERTURNED = "overturned"
+    STALE = "stale"
+
+
+def classify(*, stale: bool, phase: str, base_tilt: float, front_margin: float,
+             rear_margin: float, warning: bool, tilt_deadband: float,
+             overturned: bool = False) -> MonitorState:
+    """The monitor's state from what it knows, most severe first.
+
+    ``phase`` is the model phase value of the assessment (``"stable"``, ``"tip_front"``,
+    ``"tip_rear"``, ``"both_lift"``, ``"overturned"``). A measured tilt beyond
+    ``tilt_deadband`` (rad) says which edge the base turns on; at rest the phase (the sign
+    of the margins) says which edge it is about to leave; both edges lifting is reported on
+    the edge with the smaller margin.
+    """
+    if stale:
+        return MonitorState.STALE
+    if overturned or phase == "overturned":
+        return MonitorState.OVERTURNED
+    if base_tilt > tilt_deadband:
+        return MonitorState.TIPPING_FRONT
+    if base_tilt < -tilt_deadband:
+        return MonitorState.TIPPING_REAR
+    if phase == "tip_front":
+        return MonitorState.TIPPING_FRONT
+    if phase == "tip_rear":
+        return MonitorState.TIPPING_REAR
+    if phase == "both_lift":
+        return (MonitorState.TIPPING_FRONT if front_margin <= rear_margin
+                else MonitorState.TIPPING_REAR)
+    if warning:
+        return MonitorState.WARNING
+    return MonitorState.STABLE
+
+
+class StaleWatch:
+    """No valid sample for ``timeout`` seconds (monotonic clock) means stale.
+
+    Starts stale: a monitor that never heard its inputs fails closed.
+    """
+
+    def __init__(self, timeout: float) -> None:
+        if not timeout > 0.0:
+            raise ValueError(f"stale timeout must be > 0 s, got {timeout}")
+        self.timeout = float(timeout)
+        self.last: float | None = None
+
+    def feed(self, now: float) -> None:
+        """A valid sample arrived at ``now`` (s)."""
+        self.last = now
+
+    def stale(self, now: float) -> bool:
+        """True when nothing valid arrived in the last ``timeout`` seconds."""
+        return self.last is None or now - self.last > self.timeout
+
+
+@dataclass
+class DropLog:
+    """Counts dropped samples per (topic, kind) and rate-limits the log lines.
+
+    The first drop of each kind is logged at once; later ones at most every ``interval``
+    seconds, with the count since the last line, so a flood of bad samples stays readable.
+    """
+
+    interval: float = 5.0
+    counts: dict[str, int] = field(default_factory=dict)
+    _last_log: dict[str, float] = field(default_factory=dict)
+    _since: dict[str, int] = field(default_factory=dict)
+
+    def record(self, topic: str, rej: Rejection, now: float) -> str | None:
+        """Count ``rej``; return the log line to print now, or None."""
+        key = f"{topic}:{rej.kind}"
+        self.counts[rej.kind] = self.counts.get(rej.kind, 0) + 1
+        self._since[key] = self._since.get(key, 0) + 1
+        last = self._last_log.get(key)
+        if last is not None and now - last < self.interval:
+            return None
+        n = self._since[key]
+        self._since[key] = 0
+        self._last_log[key] = now
+        line = rej.describe(topic)
+        if last is not None and n > 1:
+            line += f" ({n} such drops in the last {now - last:.1f} s)"
+        return line
+
+    @property
+    def total(self) -> int:
+        """All drops so far."""
+        return sum(self.counts.values())
+
+
+
+# ----------------------------------------------------------------------------------------
+# The pipeline: validated samples in, margins, warning and state out
+# ----------------------------------------------------------------------------------------
+TILT_SOURCES = ("base_tilt", "joint_states", "imu")
+
+
+@dataclass(frozen=True)
+class MonitorConfig:
+    """The monitor's settings (the node's parameters, validated by :meth:`check`).
+
+    Margins and thresholds in N m, angles in rad, times in s, mass in kg.
+    """
+
+    boom_joint: str = "boom"
+    stick_joint: str = "stick"
+    tilt_joint: str = "base_tilt"
+    tilt_source: str = "base_tilt"
+    slope: float = 0.0
+    payload_mass: float = 0.0
+    warning_margin_front: float = 50000.0
+    warning_margin_rear: float = 50000.0
+    hysteresis: float = 10000.0
+    tilt_deadband: float = 0.0087
+    stale_timeout: float = 0.03
+    accel_window: float = 0.1
+    max_future: float = 0.5
+
+    def check(self) -> None:
+        """Raise ValueError naming the first bad setting."""
+        if self.tilt_source not in TILT_SOURCES:
+            raise ValueError(f"tilt_source must be one of {TILT_SOURCES}, got "
+                             f"{self.tilt_source!r}")
+        for name in ("slope", "payload_mass", "warning_margin_front", "warning_margin_rear",
+                     "hysteresis", "tilt_deadband", "stale_timeout", "accel_window",
+                     "max_future"):
+            v = getattr(self, name)
+            if not math.isfinite(v):
+                raise ValueError(f"{name} must be finite, got {v}")
+        for name in ("stale_timeout", "accel_window", "max_future"):
+            if getattr(self, name) <= 0.0:
+                raise ValueError(f"{name} must be > 0, got {getattr(self, name)}")
+        for name in ("payload_mass", "hysteresis", "tilt_deadband"):
+            if getattr(self, name) < 0.0:
+                raise ValueError(f"{name} must be >= 0, got {getattr(self, name)}")
+
+
+@dataclass(frozen=True)
+class Output:
+    """One assessed sample: the published numbers and the state.
+
+    ``t`` is the joint-state stamp (s); margins N m (front = M_f, rear = -M_r, both > 0 when
+    stable); ``assessment`` the model's full answer; ``changed`` whether the warning or the
+    state differs from the previous output.
+    """
+
+    t: float
+    front_margin: float
+    rear_margin: float
+    assessment: Any
+    base_tilt: float
+    acc: tuple[float, float]
+    warning: bool
+    state: MonitorState
+    changed: bool
+
+
+class MonitorPipeline:
+    """Everything the monitor node computes, without ROS: feed messages, get outputs.
+
+    Args:
+        machine: a :class:`loglo_ros.model.params.Machine`.
+        cfg: the settings.
+    """
+
+    def __init__(self, machine: Any, cfg: MonitorConfig) -> None:
+        from ..model.monitor import make_plant
+        from .filters import PolynomialDifferentiator
+
+        cfg.check()
+        self.machine = machine
+        self.cfg = cfg
+        self.plant = make_plant(machine, cfg.slope)
+        self.joints = JointStateValidator(boom_joint=cfg.boom_joint,
+                                          stick_joint=cfg.stick_joint,
+                                          base_joint=cfg.tilt_joint,
+                                          max_future=cfg.max_future)
+        self.imu = ImuTiltValidator(slope=cfg.slope, max_future=cfg.max_future)
+        self.pos_filter = PolynomialDifferentiator(2, window=cfg.accel_window, order=2)
+        self.vel_filter = PolynomialDifferentiator(2, window=cfg.accel_window, order=2)
+        self.latch = WarningLatch(front_threshold=cfg.warning_margin_front,
+                                  rear_threshold=cfg.warning_margin_rear,
+                                  hysteresis=cfg.hysteresis)
+        self.joint_watch = StaleWatch(cfg.stale_timeout)
+        self.tilt_watch = StaleWatch(cfg.stale_timeout)
+        self.drops = DropLog()
+        self.payload_mass = cfg.payload_mass
+        self.tilt: float | None = None
+        self.last: Output | None = None
+        self.state = MonitorState.STALE
+        self.warning = True
+        self.samples = 0
+        self.unknown_names: set[str] = set()
+        self.stale_episodes = 0
+
+    # -- inputs ---------------------------------------------------------------------------
+    def on_tilt_value(self, value: Any, mono: float) -> Rejection | None:
+        """A ``base_tilt`` Float64 (rad) arrived at monotonic time ``mono`` (s)."""
+        v = check_float(value)
+        if isinstance(v, Rejection):
+            return v
+        self.tilt = v
+        self.tilt_watch.feed(mono)
+        return None
+
+    def on_imu(self, msg: Any, now: float | None, mono: float) -> Rejection | None:
+        """An ``imu/data`` sample; ``now`` is the node clock (s) for the future check."""
+        s = self.imu.check(msg, now)
+        if isinstance(s, Rejection):
+            return s
+        self.tilt = s.base_tilt
+        self.tilt_watch.feed(mono)
+        return None
+
+    def on_payload(self, value: Any) -> Rejection | None:
+        """A ``payload_mass`` message (kg): finite and >= 0 or rejected."""
+        v = check_float(value)
+        if isinstance(v, Rejection):
+            return v
+        if v < 0.0:
+            return Rejection("non_finite", "data", f"payload mass {v:g} kg is negative")
+        self.payload_mass = v
+        return None
+
+    def on_joint_state(self, msg: Any, now: float | None, mono: float) -> Output | Rejection:
+        """Validate and assess one JointState (``now``: node clock, ``mono``: monotonic s)."""
+        s = self.joints.check(msg, now)
+        if isinstance(s, Rejection):
+            return s
+        if self.joints.order.restarted:
+            self.pos_filter.reset()
+            self.vel_filter.reset()
+        self.unknown_names.update(s.unknown)
+        self.joint_watch.feed(mono)
+        if self.cfg.tilt_source == "joint_states":
+            if s.base_tilt is None:
+                return Rejection("missing_joint", "name",
+                                 f"no joint named {self.cfg.tilt_joint!r} (tilt_source is "
+                                 f"joint_states)")
+            self.tilt = s.base_tilt
+            self.tilt_watch.feed(mono)
+        d = self.pos_filter.update(s.t, (s.boom_angle, s.stick_angle))
+        if s.boom_rate is not None and s.stick_rate is not None:
+            dv = self.vel_filter.update(s.t, (s.boom_rate, s.stick_rate))
+            v4, v5 = s.boom_rate, s.stick_rate
+            a4, a5 = float(dv.rate[0]), float(dv.rate[1])
+        else:
+            v4, v5 = float(d.rate[0]), float(d.rate[1])
+            a4, a5 = float(d.acc[0]), float(d.acc[1])
+        tilt = self.tilt if self.tilt is not None else 0.0
+        return self._assess(s.t, s.boom_angle, s.stick_angle, v4, v5, a4, a5, tilt, mono)
+
+    def _assess(self, t: float, q4: float, q5: float, v4: float, v5: float, a4: float,
+                a5: float, tilt: float, mono: float) -> Output:
+        from ..model.monitor import assess
+
+        a = assess(self.machine, q4, q5, v4, v5, a4, a5, base_tilt=tilt,
+                   slope=self.cfg.slope, payload_mass=self.payload_mass, plant=self.plant)
+        front, rear = a.moment_front, -a.moment_rear
+        self.samples += 1
+        warn = self.latch.update(front, rear)
+        overturned = self._overturned(tilt, q4, q5)
+        stale = self._stale(mono)
+        state = classify(stale=stale, phase=a.phase.value, base_tilt=tilt,
+                         front_margin=front, rear_margin=rear, warning=warn,
+                         tilt_deadband=self.cfg.tilt_deadband, overturned=overturned)
+        changed = self._set(state)
+        out = Output(t, front, rear, a, tilt, (a4, a5), self.warning, state, changed)
+        self.last = out
+        return out
+
+    def _overturned(self, tilt: float, q4: float, q5: float) -> bool:
+        if abs(tilt) <= self.cfg.tilt_deadband:
+            return False
+        from ..model.stability import Phase
+
+        edge = Phase.TIP_FRONT if tilt > 0.0 else Phase.TIP_REAR
+        limit = self.plant.tipping_angle(edge, q4, q5, self.payload_mass)
+        return tilt > limit if tilt > 0.0 else tilt < limit
+
+    def _stale(self, mono: float) -> bool:
+        stale = self.joint_watch.stale(mono)
+        if self.cfg.tilt_source != "joint_states":
+            stale = stale or self.tilt_watch.stale(mono)
+        return stale
+
+    def _set(self, state: MonitorState) -> bool:
+        warning = (self.latch.raised or state in (
+            MonitorState.STALE, MonitorState.TIPPING_FRONT, MonitorState.TIPPING_REAR,
+            MonitorState.OVERTURNED))
+        changed = state is not self.state or warning != self.warning
+        if state is MonitorState.STALE and self.state is not MonitorState.STALE:
+            self.stale_episodes += 1
+        self.state = state
+        self.warning = warning
+        return changed
+
+    def refresh(self, mono: float) -> bool:
+        """Periodic check: go stale (and raise the warning) when inputs stopped.
+
+        Returns True when the state or warning changed. Leaving the stale state needs a
+        fresh sample (:meth:`on_joint_state`).
+        """
+        if self._stale(mono):
+            return self._set(MonitorState.STALE)
+        return False
+
+    def stale_inputs(self, mono: float) -> list[str]:
+        """Names of the inputs that are stale now."""
+        out = []
+        if self.joint_watch.stale(mono):
+            out.append("joint_states")
+        if self.cfg.tilt_source == "base_tilt" and self.tilt_watch.stale(mono):
+            out.append("base_tilt")
+        if self.cfg.tilt_source == "imu" and self.tilt_watch.stale(mono):
+            out.append("imu/data")
+        return out

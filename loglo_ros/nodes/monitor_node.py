@@ -1,0 +1,358 @@
+"""monitor_node: live tip-over monitoring from a machine's joint states.
+
+Subscribes ``joint_states``, the base tilt (``base_tilt`` topic, the ``base_tilt`` entry of
+``joint_states`` or ``imu/data``: parameter ``tilt_source``) and ``payload_mass``. For
+each valid joint-state sample it estimates the arm accelerations by filtered
+differentiation on the header stamps (:mod:`loglo_ros.nodes.filters`), evaluates
+:func:`loglo_ros.model.monitor.assess` and publishes:
+
+- ``tipover/front_margin`` = M_f and ``tipover/rear_margin`` = -M_r (N m, > 0 when stable),
+  ``tipover/energy_stability_front|rear`` (J), ``tipover/force_angle_front|rear``;
+- ``tipover/warning`` (Bool, latched): a margin below its threshold (with hysteresis), or
+  the base tipping, or the inputs stale (fail closed);
+- ``tipover/state`` (String, latched): stable / warning / tipping_front / tipping_rear /
+  overturned / stale;
+- ``/diagnostics`` every ``diagnostic_period`` s and at once on a state change;
+- ``tipover/markers`` at ``marker_rate_hz``: centre of gravity, support edges, net force.
+
+Bad input (a real machine's topics: unmapped or missing joint names, length mismatches,
+NaN/inf, stamps going backwards, repeating or far in the future) is dropped with a log
+line naming the field (rate limited per kind) and counted in ``/diagnostics``. No valid
+sample for ``stale_periods`` periods of ``expected_rate_hz`` (wall time) makes the state
+stale and raises the warning until data returns.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from .. import ros
+from ..model.errors import ConfigError, LogloError
+from ..model.params import load_machine
+from ..paths import default_machine_file
+from . import topics as tp
+from .diagnostics import Level, StatusWrapper, Updater, to_msg
+from .monitor_core import (
+    REJECTION_KINDS,
+    MonitorConfig,
+    MonitorPipeline,
+    MonitorState,
+    Output,
+    Rejection,
+)
+
+std_msgs = ros.std_msgs
+sensor_msgs = ros.sensor_msgs
+geometry_msgs = ros.geometry_msgs
+diagnostic_msgs = ros.diagnostic_msgs
+visualization_msgs = ros.visualization_msgs
+
+_LEVEL = {
+    MonitorState.STABLE: Level.OK,
+    MonitorState.WARNING: Level.WARN,
+    MonitorState.TIPPING_FRONT: Level.ERROR,
+    MonitorState.TIPPING_REAR: Level.ERROR,
+    MonitorState.OVERTURNED: Level.ERROR,
+    MonitorState.STALE: Level.STALE,
+}
+
+
+class MonitorNode(ros.Node):
+    """The tip-over monitor (parameters in ``msg_config/monitor_node.yaml``)."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__("monitor_node", **kwargs)
+        p = self.declare_parameter
+        machine_file = str(p("machine_file", "").value)
+        rate = float(p("expected_rate_hz", 100.0).value)
+        periods = int(p("stale_periods", 3).value)
+        if not (math.isfinite(rate) and rate > 0.0):
+            raise ConfigError(f"must be > 0 Hz, got {rate}", key="expected_rate_hz")
+        if periods < 1:
+            raise ConfigError(f"must be >= 1, got {periods}", key="stale_periods")
+        try:
+            cfg = MonitorConfig(
+                boom_joint=str(p("boom_joint", "boom").value),
+                stick_joint=str(p("stick_joint", "stick").value),
+                tilt_joint=str(p("tilt_joint", "base_tilt").value),
+                tilt_source=str(p("tilt_source", "base_tilt").value),
+                slope=float(p("slope", 0.0).value),
+                payload_mass=float(p("initial_payload_mass", 5000.0).value),
+                warning_margin_front=float(p("warning_margin_front", 50000.0).value),
+                warning_margin_rear=float(p("warning_margin_rear", 50000.0).value),
+                hysteresis=float(p("hysteresis", 10000.0).value),
+                tilt_deadband=float(p("tilt_deadband", 0.0087).value),
+                stale_timeout=periods / rate,
+                accel_window=float(p("accel_filter_window", 0.1).value),
+                max_future=float(p("max_future_stamp", 0.5).value),
+            )
+            cfg.check()
+        except ValueError as exc:
+            raise ConfigError(str(exc), key="monitor_node parameters") from exc
+        self.hardware_id = str(p("hardware_id", "cat215b").value)
+        diag_period = float(p("diagnostic_period", 1.0).value)
+        marker_rate = float(p("marker_rate_hz", 10.0).value)
+        prefix = str(p("frame_prefix", "").value)
+        self.marker_frame = prefix + str(p("marker_frame", tp.FOOTPRINT_FRAME).value)
+        for name, v in (("diagnostic_period", diag_period), ("marker_rate_hz", marker_rate)):
+            if not (math.isfinite(v) and v > 0.0):
+                raise ConfigError(f"must be > 0, got {v}", key=name)
+
+        path = Path(machine_file) if machine_file else default_machine_file()
+        self.machine = load_machine(path)
+        self.pipe = MonitorPipeline(self.machine, cfg)
+        self.cfg = cfg
+        self._diag_drops = 0
+        self.get_logger().info(
+            f"machine {path}; tilt from {cfg.tilt_source}; joints boom={cfg.boom_joint!r} "
+            f"stick={cfg.stick_joint!r}; warning below {cfg.warning_margin_front:g} / "
+            f"{cfg.warning_margin_rear:g} N m; stale after {cfg.stale_timeout * 1e3:.0f} ms")
+
+        qos = tp.qos_for
+        f64 = std_msgs.msg.Float64
+        self.pub_front = self.create_publisher(f64, tp.FRONT_MARGIN, qos(ros, tp.FRONT_MARGIN))
+        self.pub_rear = self.create_publisher(f64, tp.REAR_MARGIN, qos(ros, tp.REAR_MARGIN))
+        self.pub_esf = self.create_publisher(f64, tp.ENERGY_STABILITY_FRONT,
+                                             qos(ros, tp.ENERGY_STABILITY_FRONT))
+        self.pub_esr = self.create_publisher(f64, tp.ENERGY_STABILITY_REAR,
+                                             qos(ros, tp.ENERGY_STABILITY_REAR))
+        self.pub_faf = self.create_publisher(f64, tp.FORCE_ANGLE_FRONT,
+                                             qos(ros, tp.FORCE_ANGLE_FRONT))
+        self.pub_far = self.create_publisher(f64, tp.FORCE_ANGLE_REAR,
+                                             qos(ros, tp.FORCE_ANGLE_REAR))
+        self.pub_warning = self.create_publisher(std_msgs.msg.Bool, tp.WARNING,
+                                                 qos(ros, tp.WARNING))
+        self.pub_state = self.create_publisher(std_msgs.msg.String, tp.STATE,
+                                               qos(ros, tp.STATE))
+        self.pub_diag = self.create_publisher(diagnostic_msgs.msg.DiagnosticArray,
+                                              tp.DIAGNOSTICS, qos(ros, tp.DIAGNOSTICS))
+        self.pub_markers = self.create_publisher(visualization_msgs.msg.MarkerArray,
+                                                 tp.MARKERS, qos(ros, tp.MARKERS))
+        self.create_subscription(sensor_msgs.msg.JointState, tp.JOINT_STATES,
+                                 self._on_joint_state, qos(ros, tp.JOINT_STATES))
+        if cfg.tilt_source == "base_tilt":
+            self.create_subscription(f64, tp.BASE_TILT, self._on_tilt, qos(ros, tp.BASE_TILT))
+        elif cfg.tilt_source == "imu":
+            self.create_subscription(sensor_msgs.msg.Imu, tp.IMU, self._on_imu,
+                                     qos(ros, tp.IMU))
+        self.create_subscription(f64, tp.PAYLOAD_MASS, self._on_payload,
+                                 qos(ros, tp.PAYLOAD_MASS))
+
+        self.updater = Updater(self.get_name(), self._publish_diagnostics,
+                               period=diag_period, hardware_id=self.hardware_id)
+        self.updater.add("tip-over", self._diagnose)
+        self._publish_latched()
+        self.create_timer(1.0 / rate, self._on_watch)
+        self.create_timer(1.0 / marker_rate, self._publish_markers)
+
+    # -- clocks ---------------------------------------------------------------------------
+    def _now(self) -> float | None:
+        """Node clock (s) for the far-future check; None until a sim clock has arrived."""
+        ns = self.get_clock().now().nanoseconds
+        return ns * 1e-9 if ns > 0 else None
+
+    # -- inputs ---------------------------------------------------------------------------
+    def _drop(self, topic: str, rej: Rejection) -> None:
+        line = self.pipe.drops.record(topic, rej, time.monotonic())
+        if line is not None:
+            self.get_logger().warn(line)
+
+    def _on_joint_state(self, msg: Any) -> None:
+        mono = time.monotonic()
+        before = set(self.pipe.unknown_names)
+        out = self.pipe.on_joint_state(msg, self._now(), mono)
+        if isinstance(out, Rejection):
+            self._drop(tp.JOINT_STATES, out)
+            return
+        new = self.pipe.unknown_names - before
+        if new:
+            self.get_logger().info(f"{tp.JOINT_STATES}: ignoring unmapped joints "
+                                   f"{sorted(new)} (name field; reported once)")
+        self._publish(out)
+
+    def _on_tilt(self, msg: Any) -> None:
+        rej = self.pipe.on_tilt_value(msg.data, time.monotonic())
+        if rej is not None:
+            self._drop(tp.BASE_TILT, rej)
+
+    def _on_imu(self, msg: Any) -> None:
+        rej = self.pipe.on_imu(msg, self._now(), time.monotonic())
+        if rej is not None:
+            self._drop(tp.IMU, rej)
+
+    def _on_payload(self, msg: Any) -> None:
+        rej = self.pipe.on_payload(msg.data)
+        if rej is not None:
+            self._drop(tp.PAYLOAD_MASS, rej)
+        else:
+            self.get_logger().info(f"payload {self.pipe.payload_mass:g} kg")
+
+    def _on_watch(self) -> None:
+        mono = time.monotonic()
+        if self.pipe.refresh(mono):
+            self.get_logger().warn(f"inputs stale ({', '.join(self.pipe.stale_inputs(mono))}):"
+                                   f" warning raised")
+            self._publish_latched()
+            self.updater.force_update(mono)
+        self.updater.tick(mono)
+
+    # -- outputs --------------------------------------------------------------------------
+    def _publish(self, out: Output) -> None:
+        a = out.assessment
+        f64 = std_msgs.msg.Float64
+        self.pub_front.publish(f64(data=out.front_margin))
+        self.pub_rear.publish(f64(data=out.rear_margin))
+        self.pub_esf.publish(f64(data=a.energy_stability_front))
+        self.pub_esr.publish(f64(data=a.energy_stability_rear))
+        self.pub_faf.publish(f64(data=a.force_angle_front))
+        self.pub_far.publish(f64(data=a.force_angle_rear))
+        if out.changed:
+            self.get_logger().info(f"state {out.state.value}, warning {out.warning} "
+                                   f"(t = {out.t:.3f} s, M_f = {out.front_margin:.0f} N m, "
+                                   f"-M_r = {out.rear_margin:.0f} N m)")
+            self._publish_latched()
+            self.updater.force_update(time.monotonic())
+
+    def _publish_latched(self) -> None:
+        self.pub_warning.publish(std_msgs.msg.Bool(data=bool(self.pipe.warning)))
+        self.pub_state.publish(std_msgs.msg.String(data=self.pipe.state.value))
+
+    def _stamp(self) -> Any:
+        last = self.pipe.last
+        if last is not None:
+            sec = int(math.floor(last.t))
+            return ros.builtin_interfaces.msg.Time(sec=sec,
+                                                   nanosec=int((last.t - sec) * 1e9) % 10**9)
+        return self.get_clock().now().to_msg()
+
+    def _diagnose(self, stat: StatusWrapper) -> None:
+        pipe = self.pipe
+        mono = time.monotonic()
+        state = pipe.state
+        msg = {
+            MonitorState.STABLE: "stable",
+            MonitorState.WARNING: "margin below the warning level",
+            MonitorState.TIPPING_FRONT: "tipping over the front edge",
+            MonitorState.TIPPING_REAR: "tipping over the rear edge",
+            MonitorState.OVERTURNED: "overturned",
+            MonitorState.STALE: "no valid input: " + ", ".join(pipe.stale_inputs(mono)),
+        }[state]
+        stat.summary(_LEVEL[state], msg)
+        total = pipe.drops.total
+        if total > self._diag_drops:
+            kinds = ", ".join(f"{k} {n}" for k, n in sorted(pipe.drops.counts.items()))
+            stat.merge_summary(Level.WARN, f"{total - self._diag_drops} input samples "
+                                           f"dropped since the last report ({kinds})")
+        self._diag_drops = total
+        last = pipe.last
+        stat.add("state", state.value)
+        stat.add("warning", pipe.warning)
+        if last is not None:
+            a = last.assessment
+            stat.add("front_margin", last.front_margin)
+            stat.add("rear_margin", last.rear_margin)
+            stat.add("energy_stability_front", a.energy_stability_front)
+            stat.add("energy_stability_rear", a.energy_stability_rear)
+            stat.add("force_angle_front", a.force_angle_front)
+            stat.add("force_angle_rear", a.force_angle_rear)
+            stat.add("base_tilt", last.base_tilt)
+            stat.add("sample_stamp", last.t)
+        stat.add("warning_margin_front", self.cfg.warning_margin_front)
+        stat.add("warning_margin_rear", self.cfg.warning_margin_rear)
+        stat.add("payload_mass", pipe.payload_mass)
+        stat.add("tilt_source", self.cfg.tilt_source)
+        stat.add("samples", pipe.samples)
+        stat.add("dropped", total)
+        for kind in REJECTION_KINDS:
+            stat.add(f"dropped_{kind}", pipe.drops.counts.get(kind, 0))
+        stat.add("stale_inputs", ",".join(pipe.stale_inputs(mono)))
+        stat.add("stale_episodes", pipe.stale_episodes)
+        stat.add("ignored_joints", ",".join(sorted(pipe.unknown_names)))
+
+    def _publish_diagnostics(self, stats: list[StatusWrapper]) -> None:
+        self.pub_diag.publish(to_msg(diagnostic_msgs, stats, self._stamp()))
+
+    def _publish_markers(self) -> None:
+        last = self.pipe.last
+        if last is None:
+            return
+        self.pub_markers.publish(self.markers(last))
+
+    def markers(self, out: Output) -> Any:
+        """MarkerArray of one output: centre of gravity, support edges, net force line."""
+        vm = visualization_msgs.msg
+        a = out.assessment
+        tilt = out.base_tilt
+        d3 = self.machine.d3
+        e = self.machine.edges
+        px = e.rear[0] if tilt < 0.0 else e.front[0]
+        # base_footprint follows the tilted base (see topics.footprint_pose): its origin is
+        # shifted by (dx, dz) along the ground axes; ground frame points are mapped into it.
+        dx, dz = px * (1.0 - math.cos(tilt)), px * math.sin(tilt)
+
+        def point(x: float, y: float, side: float = 0.0) -> Any:
+            return geometry_msgs.msg.Point(x=x - dx, y=side, z=y + d3 - dz)
+
+        stamp = self._stamp()
+
+        def marker(mid: int, ns: str, kind: int) -> Any:
+            m = vm.Marker()
+            m.header.stamp = stamp
+            m.header.frame_id = self.marker_frame
+            m.ns, m.id, m.type, m.action = ns, mid, kind, vm.Marker.ADD
+            m.pose.orientation.w = 1.0
+            m.frame_locked = False
+            return m
+
+        cx, cy = a.centre_of_gravity
+        cg = marker(0, "centre_of_gravity", vm.Marker.SPHERE)
+        cg.pose.position = point(cx, cy)
+        cg.scale.x = cg.scale.y = cg.scale.z = 0.3
+        cg.color.r, cg.color.g, cg.color.b, cg.color.a = 1.0, 0.8, 0.0, 1.0
+        edges = marker(1, "tipping_edges", vm.Marker.LINE_LIST)
+        edges.scale.x = 0.08
+        front, rear = self.pipe.plant.edges_ground(tilt)
+        colours = []
+        for (ex, ey), margin, thr in ((front, out.front_margin, self.cfg.warning_margin_front),
+                                      (rear, out.rear_margin, self.cfg.warning_margin_rear)):
+            edges.points += [point(ex, ey, -1.5), point(ex, ey, 1.5)]
+            c = (std_msgs.msg.ColorRGBA(r=0.1, g=0.8, b=0.1, a=1.0) if margin >= thr
+                 else std_msgs.msg.ColorRGBA(r=1.0, g=0.6, b=0.0, a=1.0) if margin > 0.0
+                 else std_msgs.msg.ColorRGBA(r=1.0, g=0.0, b=0.0, a=1.0))
+            colours += [c, c]
+        edges.colors = colours
+        edges.color.a = 1.0
+        fx, fy = a.net_force
+        weight = math.hypot(fx, fy) or 1.0
+        arrow = marker(2, "net_force", vm.Marker.ARROW)
+        arrow.points = [point(cx, cy), point(cx + 2.0 * fx / weight, cy + 2.0 * fy / weight)]
+        arrow.scale.x, arrow.scale.y, arrow.scale.z = 0.08, 0.2, 0.3
+        arrow.color.r, arrow.color.g, arrow.color.b, arrow.color.a = 0.2, 0.4, 1.0, 1.0
+        return vm.MarkerArray(markers=[cg, edges, arrow])
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run monitor_node (``ros2 run loglo_ros monitor_node``)."""
+    ros.init(args=args)
+    node = None
+    try:
+        node = MonitorNode()
+        ros.spin(node)
+    except (KeyboardInterrupt, ros.ExternalShutdownException):
+        pass
+    except (ConfigError, LogloError) as exc:
+        print(f"monitor_node: {exc}", file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        ros.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,216 @@
+"""Pure logic of the simulator node: command checks, watchdog, pacing, sensor models.
+
+The command checks and watchdog, the pacing of simulated time against the wall clock, and
+the sensor models (IMU, base pose).
+
+Nothing here imports ROS; the node (``sim_node.py``) wires these to topics.
+
+Fail-safe rules (issue 5), implemented by :class:`CommandChannel`:
+
+- a non-finite command (NaN, inf) is rejected: the previous command stays in force and the
+  rejection is counted (kind ``non_finite``);
+- a command outside [-1, 1] is clamped and counted (kind ``out_of_range``);
+- a command older than ``timeout`` seconds of simulated time counts as neutral (0) until a
+  fresh one arrives. Before the first command the spool is neutral too (not a timeout).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class CommandIssue:
+    """A problem with one received command: ``kind`` is ``non_finite`` or ``out_of_range``."""
+
+    kind: str
+    circuit: str
+    value: float
+    detail: str
+
+
+class CommandChannel:
+    """One valve circuit's command: validation, clamping, watchdog.
+
+    Args:
+        circuit: ``"boom"`` or ``"stick"`` (for messages).
+        timeout: seconds (simulated) after which the last command counts as neutral.
+    """
+
+    def __init__(self, circuit: str, *, timeout: float) -> None:
+        if not (math.isfinite(timeout) and timeout > 0.0):
+            raise ValueError(f"command_timeout must be > 0 s, got {timeout}")
+        self.circuit = circuit
+        self.timeout = float(timeout)
+        self.value = 0.0
+        self.stamp: float | None = None
+        self.counts: dict[str, int] = {"non_finite": 0, "out_of_range": 0, "timeouts": 0}
+        self._timed_out = False
+
+    def receive(self, value: float, now: float) -> CommandIssue | None:
+        """Take a received command at time ``now`` (s); return what was wrong with it."""
+        v = float(value)
+        if not math.isfinite(v):
+            self.counts["non_finite"] += 1
+            return CommandIssue("non_finite", self.circuit, v,
+                                f"{self.circuit} command {v} rejected (not finite); "
+                                f"keeping {self.value:+.3f}")
+        issue = None
+        if v > 1.0 or v < -1.0:
+            self.counts["out_of_range"] += 1
+            c = max(-1.0, min(1.0, v))
+            issue = CommandIssue("out_of_range", self.circuit, v,
+                                 f"{self.circuit} command {v:g} outside [-1, 1], "
+                                 f"clamped to {c:+g}")
+            v = c
+        self.value = v
+        self.stamp = now
+        return issue
+
+    def timed_out(self, now: float) -> bool:
+        """True when a command was received but is older than the timeout."""
+        return self.stamp is not None and now - self.stamp > self.timeout
+
+    def effective(self, now: float) -> float:
+        """The command to apply at ``now``: the last valid one, or 0 when none / too old."""
+        if self.stamp is None or self.timed_out(now):
+            return 0.0
+        return self.value
+
+    def poll(self, now: float) -> str | None:
+        """Report a watchdog transition once: ``"timed_out"`` or ``"resumed"``."""
+        out = self.timed_out(now)
+        if out == self._timed_out:
+            return None
+        self._timed_out = out
+        if out:
+            self.counts["timeouts"] += 1
+            return "timed_out"
+        return "resumed"
+
+    def reset_watchdog(self) -> None:
+        """Forget the last command (after a simulator reset)."""
+        self.value = 0.0
+        self.stamp = None
+        self._timed_out = False
+
+
+@dataclass
+class IssueLog:
+    """Reports each kind of command problem once in the log; counts all of them."""
+
+    reported: set[str] = field(default_factory=set)
+
+    def first(self, key: str) -> bool:
+        """True the first time ``key`` is seen."""
+        if key in self.reported:
+            return False
+        self.reported.add(key)
+        return True
+
+
+def check_payload(value: float, max_mass: float) -> tuple[float | None, str | None]:
+    """Validate a payload mass (kg): (mass to apply or None, problem or None).
+
+    Non-finite -> rejected; below 0 or above ``max_mass`` -> clamped.
+    """
+    v = float(value)
+    if not math.isfinite(v):
+        return None, f"payload mass {v} rejected (not finite)"
+    if v < 0.0 or v > max_mass:
+        c = min(max(v, 0.0), max_mass)
+        return c, f"payload mass {v:g} kg outside [0, {max_mass:g}] kg, clamped to {c:g}"
+    return v, None
+
+
+class Pacer:
+    """Maps the wall clock to simulated publish ticks.
+
+    Simulated time runs ``rtf`` times as fast as the wall clock from the moment
+    :meth:`start` is called. Tick ``k`` is at simulated time ``k * dt`` (``dt`` = 1 /
+    publish rate, simulated seconds). :meth:`due` returns the newest tick whose time has
+    come, or None when the current tick was already served; ticks skipped because the
+    node fell behind are counted in :attr:`skipped`.
+    """
+
+    def __init__(self, *, rate_hz: float, rtf: float) -> None:
+        if not (math.isfinite(rate_hz) and rate_hz > 0.0):
+            raise ValueError(f"publish_rate_hz must be > 0, got {rate_hz}")
+        if not (math.isfinite(rtf) and rtf > 0.0):
+            raise ValueError(f"real_time_factor must be > 0, got {rtf}")
+        self.dt = 1.0 / rate_hz
+        self.rtf = float(rtf)
+        self.wall0: float | None = None
+        self.k = -1
+        self.skipped = 0
+
+    @property
+    def wall_period(self) -> float:
+        """Wall seconds between ticks."""
+        return self.dt / self.rtf
+
+    def start(self, wall_now: float) -> None:
+        """Tick 0 is due at ``wall_now`` (monotonic seconds)."""
+        self.wall0 = wall_now
+        self.k = -1
+
+    def due(self, wall_now: float) -> int | None:
+        """The tick to serve now, or None."""
+        if self.wall0 is None:
+            return None
+        k = int(math.floor((wall_now - self.wall0) * self.rtf / self.dt + 1e-9))
+        if k <= self.k:
+            return None
+        if k > self.k + 1:
+            self.skipped += k - self.k - 1
+        self.k = k
+        return k
+
+
+def quaternion_about_y(angle: float) -> tuple[float, float, float, float]:
+    """(x, y, z, w) of a rotation by ``angle`` (rad) about +y (ROS: nose down if > 0)."""
+    h = 0.5 * angle
+    return (0.0, math.sin(h), 0.0, math.cos(h))
+
+
+def pivot_x(base_tilt: float, front_x: float, rear_x: float) -> float:
+    """The x (m, frame 3) of the edge the base turns on.
+
+    Front when tilted forward, rear when tilted back; at rest either gives the same pose
+    (front returned).
+    """
+    return rear_x if base_tilt < 0.0 else front_x
+
+
+def imu_specific_force(*, base_tilt: float, base_tilt_rate: float, base_tilt_acc: float,
+                       slope: float, edge_x: float, gravity: float) -> tuple[float, float]:
+    """Specific force (m/s^2) at the base_link origin in base_link axes: (x forward, z up).
+
+    The base_link origin is on the ground line below the boom pivot; the base turns about
+    the edge at ``edge_x`` (m ahead of that origin, on the same line). The base angle to the
+    horizontal, counter-clockwise seen with x to the right, is ``theta = slope - base_tilt``
+    and its rate ``-base_tilt_rate``. The point's acceleration in base axes is
+    ``(phi_dot^2 edge_x, -phi_ddot edge_x)`` (rotation about the edge: tangential plus
+    centripetal), gravity in base axes ``g (-sin theta, -cos theta)``; an accelerometer
+    reads acceleration minus gravity: ``(0, +g)`` at rest on level ground.
+    """
+    theta = slope - base_tilt
+    wd = -base_tilt_rate
+    wdd = -base_tilt_acc
+    ax = wd * wd * edge_x
+    az = -wdd * edge_x
+    return (ax + gravity * math.sin(theta), az + gravity * math.cos(theta))
+
+
+def all_finite(values: object) -> bool:
+    """True when every number in an iterable (or a single number) is finite."""
+    if isinstance(values, (int, float)):
+        return math.isfinite(values)
+    return all(math.isfinite(float(v)) for v in values)  # type: ignore[union-attr]
+
+
+def time_msg_parts(t: float) -> tuple[int, int]:
+    """(sec, nanosec) of ``t`` seconds (t >= 0), rounding to the nanosecond."""
+    ns = int(round(t * 1e9))
+    return ns // 1_000_000_000, ns % 1_000_000_000

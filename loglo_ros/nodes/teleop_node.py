@@ -1,0 +1,169 @@
+"""Keyboard teleoperation of the boom and stick valves, in the manner of teleop_twist_keyboard.
+
+Publishes ``boom/valve_command`` and ``stick/valve_command`` (std_msgs/Float64, spool
+commands in [-1, 1]), ``payload_mass`` (std_msgs/Float64, kg) on the pick/drop keys and
+``sim/reset`` (std_msgs/Empty). The key bindings and the deadman live in
+:mod:`loglo_ros.nodes.teleop_keys`; this module only wires them to the topics.
+
+Run it in a terminal of its own (it reads the keyboard)::
+
+    ros2 run loglo_ros teleop_node            # ROS 2
+    python -m loglo_ros.nodes.teleop_node     # embedded runtime
+
+Parameters (``msg_config/teleop_node.yaml``): ``key_timeout`` (s), ``rate_hz`` (Hz),
+``boom_scale``, ``stick_scale`` (initial command magnitudes), ``payload_mass`` (kg).
+"""
+
+import sys
+import time
+from collections.abc import Callable
+from typing import Any
+
+from loglo_ros import ros
+from loglo_ros.nodes import topics
+from loglo_ros.nodes.teleop_keys import (
+    HELP,
+    Command,
+    Event,
+    KeyReader,
+    Teleop,
+    TeleopConfig,
+    keys_from_text,
+)
+from loglo_ros.ros import std_msgs
+
+NODE_NAME = "teleop_node"
+_RUNTIME_PARAMS = ("key_timeout", "boom_scale", "stick_scale", "payload_mass")
+
+
+class TeleopNode(ros.Node):
+    """Publishes the valve commands the keys ask for; see :mod:`teleop_keys` for the keys."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(NODE_NAME, **kwargs)
+        self.config = TeleopConfig(
+            key_timeout=float(self.declare_parameter("key_timeout", 0.3).value),
+            boom_scale=float(self.declare_parameter("boom_scale", 0.5).value),
+            stick_scale=float(self.declare_parameter("stick_scale", 0.5).value),
+            payload_mass=float(self.declare_parameter("payload_mass", 5000.0).value),
+        )
+        self.rate_hz = float(self.declare_parameter("rate_hz", 20.0).value)
+        if not self.rate_hz > 0.0:
+            raise ValueError(f"teleop parameter rate_hz: must be > 0 Hz, got {self.rate_hz!r}")
+        self.teleop = Teleop(self.config)
+        f64 = std_msgs.msg.Float64
+        self._boom_pub = self.create_publisher(
+            f64, topics.BOOM_COMMAND, topics.qos_for(ros, topics.BOOM_COMMAND))
+        self._stick_pub = self.create_publisher(
+            f64, topics.STICK_COMMAND, topics.qos_for(ros, topics.STICK_COMMAND))
+        self._payload_pub = self.create_publisher(
+            f64, topics.PAYLOAD_MASS, topics.qos_for(ros, topics.PAYLOAD_MASS))
+        self._reset_pub = self.create_publisher(
+            std_msgs.msg.Empty, topics.SIM_RESET, topics.qos_for(ros, topics.SIM_RESET))
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+    # -- input -------------------------------------------------------------------------------
+    def handle_text(self, text: str, now: float) -> bool:
+        """Apply the keys in ``text`` (arrived at ``now``, s); True when a key asks to quit."""
+        quit_ = False
+        for result in self.teleop.press_all(keys_from_text(text), now):
+            if result.payload_mass is not None:
+                self._payload_pub.publish(std_msgs.msg.Float64(data=result.payload_mass))
+                self.get_logger().info(f"payload_mass -> {result.payload_mass:g} kg")
+            elif result.event is Event.RESET:
+                self._reset_pub.publish(std_msgs.msg.Empty())
+                self.get_logger().info("sim/reset sent")
+            elif result.event is Event.QUIT:
+                quit_ = True
+            elif result.event is Event.UNKNOWN:
+                self.get_logger().debug(f"unbound key {result.key!r}")
+        return quit_
+
+    # -- output ------------------------------------------------------------------------------
+    def tick(self, now: float) -> Command | None:
+        """Publish the command due at ``now`` (s), if any, and return it."""
+        cmd = self.teleop.tick(now)
+        if cmd is not None:
+            self._boom_pub.publish(std_msgs.msg.Float64(data=cmd.boom))
+            self._stick_pub.publish(std_msgs.msg.Float64(data=cmd.stick))
+        return cmd
+
+    def stop(self, now: float) -> None:
+        """Return to zero now (quit, EOF, Ctrl-C): one zero command if the arm was moving."""
+        self.teleop.input_ended()
+        self.tick(now)
+
+    # -- parameters --------------------------------------------------------------------------
+    def _on_set_parameters(self, params: list[Any]) -> Any:
+        values = {name: getattr(self.config, name) for name in _RUNTIME_PARAMS}
+        for p in params:
+            if p.name in _RUNTIME_PARAMS:
+                values[p.name] = p.value
+            elif p.name == "rate_hz":
+                return ros.SetParametersResult(
+                    successful=False, reason="rate_hz is read at start; restart the node")
+        try:
+            config = TeleopConfig(**{k: float(v) for k, v in values.items()})
+        except (TypeError, ValueError) as exc:
+            return ros.SetParametersResult(successful=False, reason=str(exc))
+        self.config = config
+        self.teleop.config = config
+        self.teleop.boom_scale = config.boom_scale
+        self.teleop.stick_scale = config.stick_scale
+        return ros.SetParametersResult(successful=True)
+
+
+def run(node: TeleopNode, reader: KeyReader, *, clock: Callable[[], float] = time.monotonic,
+        echo: Callable[[str], None] | None = None) -> None:
+    """Read keys and publish until quit, end of input or shutdown.
+
+    Keys are timed with ``clock`` (wall time: the deadman is about a human's hand, not the
+    simulation). The loop waits on the input for at most one publish period, so held
+    commands are re-published at ``rate_hz`` and a released key is noticed within
+    ``key_timeout`` plus one period.
+    """
+    period = 1.0 / node.rate_hz
+    next_tick = clock()
+    scales = (node.teleop.boom_scale, node.teleop.stick_scale)
+    while ros.ok():
+        text = reader.read(next_tick - clock())
+        now = clock()
+        if text is None:  # end of input: zero and leave
+            node.stop(now)
+            return
+        if text and node.handle_text(text, now):
+            node.stop(now)
+            return
+        if echo is not None and (node.teleop.boom_scale, node.teleop.stick_scale) != scales:
+            scales = (node.teleop.boom_scale, node.teleop.stick_scale)
+            echo(f"boom scale {scales[0]:.2f}  stick scale {scales[1]:.2f}")
+        if now >= next_tick:
+            node.tick(now)
+            next_tick = max(next_tick + period, now)
+        ros.spin_once(node, timeout_sec=0.0)
+
+
+def main(args: list[str] | None = None) -> None:
+    """Entry point of ``teleop_node`` (console script and ``python -m``)."""
+    ros.init(args=args)
+    node = None
+    try:
+        node = TeleopNode()
+        with KeyReader() as reader:
+            if reader.is_tty:
+                print(HELP, flush=True)
+            run(node, reader, echo=lambda line: print(line, flush=True))
+    except (KeyboardInterrupt, ros.ExternalShutdownException):
+        pass
+    except ValueError as exc:  # a bad parameter: one clear line, no traceback
+        print(f"{NODE_NAME}: {exc}", file=sys.stderr)
+        raise SystemExit(2) from None
+    finally:
+        if node is not None:
+            node.stop(time.monotonic())
+            node.destroy_node()
+        ros.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,71 @@
+"""Errors raised on purpose by the embedded runtime (names follow rclpy where rclpy has one)."""
+
+
+class RuntimeLayerError(Exception):
+    """Base of every error raised on purpose by :mod:`loglo_ros.runtime`."""
+
+
+class NotInitializedError(RuntimeLayerError, RuntimeError):
+    """A node or executor was used before ``init()`` or after ``shutdown()``."""
+
+
+class ExternalShutdownException(RuntimeLayerError):
+    """The context was shut down while a spin was waiting (rclpy.executors name)."""
+
+
+class MessageTypeError(RuntimeLayerError, TypeError):
+    """A message type is unknown to the type store, or a value does not fit its field."""
+
+
+class InvalidNameError(RuntimeLayerError, ValueError):
+    """A node name, namespace or topic name breaks the ROS 2 naming rules."""
+
+
+class RosArgumentError(RuntimeLayerError, ValueError):
+    """A ``--ros-args`` command line or a parameters file could not be understood."""
+
+
+class ParameterException(RuntimeLayerError):
+    """Base of the parameter errors (rclpy.exceptions has the same names)."""
+
+
+class ParameterNotDeclaredException(ParameterException, AttributeError):
+    """The parameter was used before it was declared."""
+
+    def __init__(self, name: str) -> None:
+        super().__init__(f"Invalid access to undeclared parameter(s): {name!r}")
+        self.name = name
+
+
+class ParameterAlreadyDeclaredException(ParameterException):
+    """``declare_parameter`` was called twice for one name."""
+
+    def __init__(self, name: str) -> None:
+        super().__init__(f"Parameter(s) already declared: {name!r}")
+        self.name = name
+
+
+class InvalidParameterTypeException(ParameterException, TypeError):
+    """A value's type does not match the declared (statically typed) parameter."""
+
+    def __init__(self, name: str, expected: str, got: str) -> None:
+        super().__init__(
+            f"Trying to set parameter {name!r} of type {expected} to a value of type {got}")
+        self.name = name
+
+
+class InvalidParameterValueException(ParameterException, ValueError):
+    """A value was rejected (descriptor range, read-only, or an on-set callback)."""
+
+    def __init__(self, name: str, value: object, reason: str) -> None:
+        super().__init__(f"Invalid parameter value {value!r} for {name!r}: {reason}")
+        self.name = name
+        self.reason = reason
+
+
+class ParameterUninitializedException(ParameterException):
+    """A statically typed parameter was declared without a value and read before one was set."""
+
+    def __init__(self, name: str) -> None:
+        super().__init__(f"The parameter {name!r} is not initialized")
+        self.name = name

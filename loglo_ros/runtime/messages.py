@@ -1,0 +1,320 @@
+"""ROS 2 message classes generated at run time from the ``rosbags`` type store (Jazzy).
+
+Each class is at once the rclpy-style message (keyword construction with ROS defaults,
+constants, ``==``, rclpy's repr) and a Cyclone DDS IDL struct whose IDL type name is
+``<pkg>::msg::dds_::<Type>_``, so a writer serialises it straight to the XCDR1 bytes that
+rmw_cyclonedds_cpp puts on the wire. Nothing is typed by hand: the field list, widths,
+array sizes, bounds and constants come from ``rosbags.typesys`` ``fielddefs``.
+
+Value mapping (what differs from rclpy is listed in docs/runtime.md):
+
+- ``byte`` fields and constants are ``bytes`` of length 1 (as rclpy); ``char`` is an int.
+- sequences (``float64[]``) and fixed arrays (``float64[9]``) are ``list`` (rclpy uses
+  ``array.array`` and ``numpy.ndarray``); publishing accepts lists, tuples, numpy arrays,
+  ``array.array``; fixed ``uint8[N]`` arrays are ``bytes``.
+- nested messages default to their own defaults; strings to ``''``.
+
+This module must not use ``from __future__ import annotations`` (it breaks IDL types).
+"""
+
+import dataclasses
+import functools
+import threading
+import types as pytypes
+from typing import Any, Callable
+
+from cyclonedds.idl import IdlStruct
+from cyclonedds.idl import types as t
+from cyclonedds.idl._machinery import (
+    PlainCdrV2SequenceOfPrimitiveMachine,
+    PrimitiveMachine,
+    StructMachine,
+)
+from cyclonedds.idl._main import IdlMeta
+
+from loglo_ros.runtime.errors import MessageTypeError
+
+_BASE_IDL: dict[str, Any] = {
+    "bool": bool,
+    "byte": t.byte,
+    "char": t.uint8,
+    "int8": t.int8,
+    "uint8": t.uint8,
+    "int16": t.int16,
+    "uint16": t.uint16,
+    "int32": t.int32,
+    "uint32": t.uint32,
+    "int64": t.int64,
+    "uint64": t.uint64,
+    "float32": t.float32,
+    "float64": t.float64,
+}
+_BASE_DEFAULT: dict[str, Any] = {
+    "bool": False, "byte": b"\x00", "char": 0, "float32": 0.0, "float64": 0.0, "string": "",
+}
+# rosidl type names as ``get_fields_and_field_types`` reports them
+_ROSIDL_NAME = {"float32": "float", "float64": "double", "byte": "octet", "char": "uint8"}
+
+# Non-zero defaults written in the .msg files. rosbags keeps no default values, so the few
+# the used packages have are listed here with their source (ros2/common_interfaces, Jazzy).
+_MSG_DEFAULTS: dict[str, dict[str, Any]] = {
+    "geometry_msgs/msg/Quaternion": {"w": 1.0},  # geometry_msgs/msg/Quaternion.msg: float64 w 1
+}
+
+_lock = threading.RLock()
+_classes: dict[str, type] = {}
+
+
+@functools.lru_cache(maxsize=1)
+def typestore() -> Any:
+    """The ``rosbags`` type store of ROS 2 Jazzy (built once per process)."""
+    from rosbags.typesys import Stores, get_typestore
+
+    return get_typestore(Stores.ROS2_JAZZY)
+
+
+def _split(typename: str) -> tuple[str, str]:
+    parts = typename.split("/")
+    if len(parts) != 3 or parts[1] != "msg" or not all(parts):
+        raise MessageTypeError(
+            f"message type name {typename!r}: expected '<package>/msg/<Type>'")
+    return parts[0], parts[2]
+
+
+def dds_type_name(typename: str) -> str:
+    """The DDS type name rmw_cyclonedds uses: ``pkg/msg/T`` -> ``pkg::msg::dds_::T_``."""
+    pkg, name = _split(typename)
+    return f"{pkg}::msg::dds_::{name}_"
+
+
+class _RosByteMachine(PrimitiveMachine):
+    """A ``byte`` field: ``bytes`` of length 1 in Python (as rclpy), one octet on the wire."""
+
+    def __init__(self) -> None:
+        super().__init__(t.byte)
+
+    def serialize(self, buffer, value, *args, **kwargs):  # noqa: ANN001, ANN002, ANN003
+        if isinstance(value, (bytes, bytearray)):
+            if len(value) != 1:
+                raise MessageTypeError(f"byte field: expected 1 byte, got {value!r}")
+            value = value[0]
+        buffer.write("B", 1, value)
+
+    def deserialize(self, buffer, *args, **kwargs):  # noqa: ANN001, ANN002, ANN003
+        return bytes((buffer.read("B", 1),))
+
+    def default_initialize(self):  # noqa: ANN201
+        return b"\x00"
+
+
+class _RosSequenceMachine(PlainCdrV2SequenceOfPrimitiveMachine):
+    """A sequence of primitives that also accepts numpy arrays (no truth test on the value)."""
+
+    def serialize(self, buffer, value, *args, **kwargs):  # noqa: ANN001, ANN002, ANN003
+        n = len(value)
+        if self.max_length is not None and n > self.max_length:
+            raise MessageTypeError(f"sequence of {n} exceeds its bound {self.max_length}")
+        buffer.align(4)
+        buffer.write("I", 4, n)
+        if n:
+            buffer.align(self.alignment)
+            buffer.write_multi(f"{n}{self.code}", self.size * n, *value)
+
+
+def _tune_machines(cls: type, byte_fields: list[str]) -> None:
+    """Swap in the byte and numpy-tolerant sequence machines (XCDR1 and XCDR2 paths)."""
+    idl = cls.__idl__
+    idl.populate()
+    for machine in (idl.v1_machine, idl.v2_machine):
+        if not isinstance(machine, StructMachine):
+            continue
+        members = machine.members_machines
+        for name, sub in list(members.items()):
+            if name in byte_fields:
+                members[name] = _RosByteMachine()
+            elif type(sub) is PlainCdrV2SequenceOfPrimitiveMachine:
+                new = _RosSequenceMachine.__new__(_RosSequenceMachine)
+                new.__dict__.update(sub.__dict__)
+                members[name] = new
+
+
+def _describe(node: tuple) -> str:
+    kind, arg = node
+    kind = int(kind)
+    if kind == 1:
+        name, bound = arg
+        name = _ROSIDL_NAME.get(name, name)
+        return f"{name}<{bound}>" if bound else name
+    if kind == 2:
+        pkg, _, name = arg.split("/")
+        return f"{pkg}/{name}"
+    sub, n = arg
+    if kind == 3:
+        return f"{_describe(sub)}[{n}]"
+    return f"sequence<{_describe(sub)}, {n}>" if n else f"sequence<{_describe(sub)}>"
+
+
+def _field_spec(owner: str, field: str, node: tuple) -> tuple[Any, Callable[[], Any] | Any, bool]:
+    """IDL annotation, default (value or factory), and whether the field is a scalar byte."""
+    kind, arg = node
+    kind = int(kind)
+    if kind == 1:  # BASE
+        name, bound = arg
+        if name == "string":
+            return (t.bounded_str[bound] if bound else str), "", False
+        if name == "wstring":
+            raise MessageTypeError(f"{owner}.{field}: wstring is not supported")
+        if name not in _BASE_IDL:
+            raise MessageTypeError(f"{owner}.{field}: unknown base type {name!r}")
+        default = _BASE_DEFAULT.get(name, 0)
+        return _BASE_IDL[name], default, name == "byte"
+    if kind == 2:  # NAME (nested message)
+        sub = get_message(arg)
+        return sub, dataclasses.field(default_factory=sub), False
+    sub_node, n = arg
+    sub_ann, sub_default, _ = _field_spec(owner, field, sub_node)
+    if kind == 3:  # fixed array
+        if sub_ann in (t.uint8, t.byte) and int(sub_node[0]) == 1:
+            return t.array[sub_ann, n], dataclasses.field(default_factory=lambda: bytes(n)), False
+        if isinstance(sub_default, dataclasses.Field):
+            factory = sub_default.default_factory
+            return t.array[sub_ann, n], dataclasses.field(
+                default_factory=lambda: [factory() for _ in range(n)]), False
+        return t.array[sub_ann, n], dataclasses.field(
+            default_factory=lambda: [sub_default] * n), False
+    if kind == 4:  # sequence, n == 0 means unbounded
+        ann = t.sequence[sub_ann, n] if n else t.sequence[sub_ann]
+        return ann, dataclasses.field(default_factory=list), False
+    raise MessageTypeError(f"{owner}.{field}: unsupported field kind {kind}")
+
+
+class RosMessage:
+    """Behaviour shared by the generated classes: rclpy's repr and introspection helpers."""
+
+    __ros_typename__: str = ""
+    _fields_and_field_types: dict[str, str] = {}
+    _hidden_fields: tuple[str, ...] = ()
+
+    def __repr__(self) -> str:
+        args = ", ".join(
+            f"{f}={getattr(self, f)!r}" for f in self._fields_and_field_types)
+        return f"{type(self).__module__}.{type(self).__name__}({args})"
+
+    @classmethod
+    def get_fields_and_field_types(cls) -> dict[str, str]:
+        """Field name -> rosidl type description, as rclpy's generated classes."""
+        return dict(cls._fields_and_field_types)
+
+
+def _build(typename: str) -> type:
+    pkg, name = _split(typename)
+    store = typestore()
+    if typename not in store.fielddefs:
+        raise MessageTypeError(
+            f"message type {typename!r} is not in the rosbags ROS 2 Jazzy type store")
+    consts, fields = store.fielddefs[typename]
+    annotations: dict[str, Any] = {}
+    defaults: dict[str, Any] = {}
+    byte_fields: list[str] = []
+    described: dict[str, str] = {}
+    hidden: list[str] = []
+    overrides = _MSG_DEFAULTS.get(typename, {})
+    for fname, node in fields:
+        ann, default, is_byte = _field_spec(typename, fname, node)
+        default = overrides.get(fname, default)
+        annotations[fname] = ann
+        defaults[fname] = default
+        if is_byte:
+            byte_fields.append(fname)
+        if fname == "structure_needs_at_least_one_member":
+            hidden.append(fname)  # rosidl's filler for empty messages; not a field in rclpy
+        else:
+            described[fname] = _describe(node)
+    bases = (RosMessage, IdlStruct)
+    namespace = IdlMeta.__prepare__(name, bases, typename=dds_type_name(typename))
+    namespace["__annotations__"].update(annotations)
+    for fname, default in defaults.items():
+        namespace[fname] = default
+    namespace["__module__"] = f"{pkg}.msg"
+    namespace["__qualname__"] = name
+    namespace["__ros_typename__"] = typename
+    namespace["_fields_and_field_types"] = described
+    namespace["_hidden_fields"] = tuple(hidden)
+    namespace["__idl_annotations__"]["extensibility"] = "final"
+    cls = IdlMeta(name, bases, namespace)
+    cls = dataclasses.dataclass(repr=False, eq=True)(cls)
+    for cname, ctype, value in consts:
+        setattr(cls, cname, bytes((value,)) if ctype == "byte" else value)
+    _tune_machines(cls, byte_fields)
+    return cls
+
+
+def get_message(typename: str) -> type:
+    """The generated class for ``pkg/msg/Type`` (built on first use, then cached)."""
+    with _lock:
+        cls = _classes.get(typename)
+        if cls is None:
+            cls = _build(typename)
+            _classes[typename] = cls
+        return cls
+
+
+def ros_typename(msg_type: type) -> str:
+    """``pkg/msg/Type`` of a generated class (or of a real rclpy class, via its module)."""
+    name = getattr(msg_type, "__ros_typename__", "")
+    if name:
+        return name
+    module = getattr(msg_type, "__module__", "")
+    pkg = module.split(".")[0]
+    if not pkg or ".msg" not in module:
+        raise MessageTypeError(f"{msg_type!r} is not a ROS message class")
+    return f"{pkg}/msg/{msg_type.__name__}"
+
+
+class _MsgModule(pytypes.ModuleType):
+    """``<pkg>.msg``: attribute access builds the class from the type store."""
+
+    def __init__(self, package: str) -> None:
+        super().__init__(f"{package}.msg")
+        self._package = package
+
+    def __getattr__(self, name: str) -> type:
+        if name.startswith("__"):
+            raise AttributeError(name)
+        typename = f"{self._package}/msg/{name}"
+        if typename not in typestore().fielddefs:
+            raise AttributeError(
+                f"module {self.__name__!r} has no message {name!r} "
+                f"(not in the rosbags ROS 2 Jazzy type store)")
+        cls = get_message(typename)
+        setattr(self, name, cls)
+        return cls
+
+    def __dir__(self) -> list[str]:
+        prefix = f"{self._package}/msg/"
+        return sorted(k[len(prefix):] for k in typestore().fielddefs if k.startswith(prefix))
+
+
+class MessagePackage(pytypes.ModuleType):
+    """A message package such as ``sensor_msgs`` with its lazily filled ``msg`` module."""
+
+    def __init__(self, package: str) -> None:
+        super().__init__(package)
+        self.msg = _MsgModule(package)
+
+
+_packages: dict[str, MessagePackage] = {}
+
+
+def package(name: str) -> MessagePackage:
+    """The message package ``name`` (e.g. ``'sensor_msgs'``), cached per process."""
+    with _lock:
+        pkg = _packages.get(name)
+        if pkg is None:
+            prefix = f"{name}/msg/"
+            if not any(k.startswith(prefix) for k in typestore().fielddefs):
+                raise MessageTypeError(
+                    f"message package {name!r} is not in the rosbags ROS 2 Jazzy type store")
+            pkg = MessagePackage(name)
+            _packages[name] = pkg
+        return pkg

@@ -1,0 +1,191 @@
+# Caterpillar 215B excavator-based log-loader, planar model (swing locked).
+# Source: Abo-Shanab & Sepehri, "On dynamic stability of manipulators mounted on mobile
+# platforms" (Table I: link coordinates, Table II: dynamic parameters) and
+# /work/shared/paper/NOTES.md (errata, geometry "reading B"). SI units, radians.
+# Frame 3 ("base frame") sits at the boom pivot, x3 forward towards the arm, y3 up.
+# Loaded and validated by loglo_ros.model.params.load_machine.
+
+name: cat215b
+
+# Gravitational acceleration (m/s^2). Source: Table II context / standard gravity 9.81 as in
+# docs/architecture.md.
+gravity: 9.81
+
+geometry:
+  # Table I row 3: d3 = 1.5 m, height of the boom pivot above the line through the edges.
+  d3: 1.5
+  # Table I row 4: a4 = 5.2 m, boom length (boom pivot to stick pivot).
+  a4: 5.2
+  # Table I row 5: a5 = 1.8 m, stick length (stick pivot to stick tip, where the load hangs).
+  a5: 1.8
+  # Tipping edges (x3, y3) in frame 3, m. NOTES.md reading B: Table I's a_f = -1 m is the DH
+  # offset from the front edge to the pivot column, so the front edge is 1 m AHEAD of the
+  # pivot; a_r = 4 m puts the rear edge 4 m behind it; both d3 = 1.5 m below the pivot.
+  # l1 = 5 m between the edges (Fig. 3, eq. (7)).
+  front_edge: [1.0, -1.5]
+  rear_edge: [-4.0, -1.5]
+
+# Links: mass (kg), inertia (kg m^2, about the link's centre of mass, about z), cg (x, y) in m.
+links:
+  base:
+    mass: 12000.0         # Table II
+    inertia: 90523.0      # Table II
+    cg: [-2.0, -0.6]      # Table II, frame 3 (3 m behind the front edge, 0.9 m above ground)
+  boom:
+    mass: 1830.0          # Table II
+    inertia: 15500.0      # Table II
+    cg: [-2.9, 0.2]       # Table II, frame 4 (DH: origin at the distal end, x along the boom)
+  stick:
+    mass: 688.0           # Table II
+    inertia: 610.0        # Table II
+    cg: [-0.9, 0.1]       # Table II, frame 5 (DH: origin at the stick tip, x along the stick)
+
+# Joint limits (rad): [min, max]. The paper gives none. Assumption: ranges of a 20 t
+# excavator-class boom/stick, chosen to admit both case studies with margin:
+# boom_angle (q4, from x3, raised > 0): case 1 starts at 50 deg (0.87 rad) and reaches 0;
+#   case 2 picks the load "low and far out", boom down to about -0.5 rad. So -0.6 .. 1.25 rad
+#   (-34 .. 72 deg).
+# stick_angle (q5, relative to the boom, folded under < 0): case 1 starts tucked at -130 deg
+#   (-2.27 rad) and goes out to 0 (full reach). So -2.6 .. 0.2 rad (-149 .. 11 deg).
+limits:
+  boom_angle: [-0.6, 1.25]
+  stick_angle: [-2.6, 0.2]
+
+# Payload: a point mass at the stick tip (origin of frame 5), changes at run time.
+payload:
+  # Case study 1 of the paper carries 5000 kg; used when nothing else is given.
+  default_mass: 5000.0
+  # Assumption: 8000 kg, above the paper's heaviest load (5000 kg) with margin; a roughly
+  # 20 t machine cannot hold much more than this anywhere but close in (NOTES.md reading B:
+  # 5000 kg already tips it at full horizontal reach).
+  max_mass: 8000.0
+
+# Base-ground impact (section 3.2, algorithm step 5).
+impact:
+  # Assumption: after the plastic impact of the free edge, a base rate below 0.01 rad/s
+  # (0.57 deg/s) counts as "negligible" (step 5): the machine then rests on both edges.
+  # Small enough not to hide a real rock (the case studies rock at ~0.1-0.5 rad/s), large
+  # enough to stop numerical chatter of tiny bounces.
+  rest_rate_tolerance: 0.01
+  # Assumption: epsilon of step 4 (rad): the impact is declared when |base tilt| returns
+  # below it. 1e-6 rad is far below anything that changes the dynamics.
+  tilt_epsilon: 1.0e-6
+
+# Hydraulics, eqs. (10)-(16), owned by loglo_ros/model/hydraulics.py (helper M2). SI units:
+# Pa (gauge), m, m^2, m^3, m^3/s, s, rad. The paper gives no hydraulic parameter (NOTES.md
+# "What the paper leaves out"); every value below is an assumption, with its reason.
+# State per circuit: head-chamber pressure P_i, rod-chamber pressure P_o, spool s in [-1, 1].
+# A positive spool feeds the head side: boom up (q4 increases), stick out (q5 increases).
+# The supply pressure is algebraic (flow balance (12) solved at every evaluation).
+hydraulics:
+  # Assumption: 1.0 GPa effective bulk modulus incl. hoses (NOTES.md: 0.7-1.2 GPa).
+  beta: 1.0e+9
+  # Assumption: 0.25 MPa return-line back pressure (NOTES.md: 0.2-0.3 MPa).
+  P_tank: 2.5e+5
+  # Assumption: 26 MPa main relief (NOTES.md: 25-28 MPa; machines of this family warn above
+  # 275 bar). The stall pressure: the whole pump flow passes the relief at P_relief. Port
+  # reliefs (chamber -> tank) open at the same pressure.
+  P_relief: 2.6e+7
+  # Assumption: the main relief cracks at 24 MPa and opens linearly to pass the full pump
+  # flow at P_relief (a 2 MPa override, typical of a pilot-operated relief valve).
+  relief_crack: 2.4e+7
+  # Assumption: port relief gain 5e-9 m^3/(s Pa) = 300 L/min per MPa above P_relief, so the
+  # loaded boom caught by a closing spool while falling at 0.3 m/s of cylinder speed
+  # (440 L/min out of the head side) overrides P_relief by under 1.5 MPa.
+  port_relief_gain: 5.0e-9
+  # Assumption: each circuit has its own pump section (tandem pump) of 200 L/min
+  # (3.333e-3 m^3/s, the top of NOTES.md's 150-200 L/min), sized for the stick recovery:
+  # curling the stick in feeds the rod side (A_o = 83 cm^2), 0.40 m/s of cylinder speed,
+  # i.e. 0.53 rad/s at q5 = -1.57 up to 1.2 rad/s at q5 = 0 (moment arm 0.76 .. 0.33 m),
+  # 0 -> -90 deg in 2.5 s with no load. With the load outward the stick load overruns
+  # (gravity helps the curl): the rod side is then filled by the pump plus the
+  # anti-cavitation make-up valve and the speed is set by meter-out through the head -> tank
+  # edge (a_o_max), faster than the pump alone; test_stick_curls_in_loaded_fast_enough
+  # checks 0 -> -90 deg with 5000 kg at full reach averages >= 0.6 rad/s. No regeneration
+  # and no flow combining are modelled.
+  Q_pump: 3.333e-3
+  # Orifice coefficient Cd sqrt(2 / rho) = 0.6 sqrt(2 / 870) (NOTES.md), m^1.5 kg^-0.5.
+  orifice_coefficient: 0.028768
+  # Numerical: laminar band of the regularised square root, 0.05 MPa. Well below every
+  # working pressure drop (the neutral bypass drop is 0.08 MPa); keeps the RHS Lipschitz.
+  dp_laminar: 5.0e+4
+  boom:
+    cylinder:
+      # NOTES.md: 2 x bore 125 mm, rod 85 mm. A_i = 245 cm^2, A_o = 132 cm^2 (totals).
+      count: 2
+      bore: 0.125
+      rod: 0.085
+      # Assumption: 1.30 m stroke (NOTES.md says about 1.2 m): needed to cover the boom limits
+      # [-0.6, 1.25] rad (1.85 rad) with a 0.6-0.8 m moment arm where the load is heaviest.
+      stroke: 1.30
+      # Assumption: 3 L of hose and dead volume per side for the pair (NOTES.md: 1-3 L each).
+      dead_volume: 3.0e-3
+      # Mounting triangle: a = joint to the cylinder's base pin, b = joint to its rod pin,
+      # pin-to-pin length L = sqrt(a^2 + b^2 - 2ab cos(q4 + phi)), X = L - retracted_length.
+      # Assumption, chosen by a search (maximise the smallest moment arm for q4 in
+      # [-0.6, 0.6] rad, where the boom carries the load out, while X stays inside
+      # [0, stroke] over the whole range [-0.6, 1.25] rad with a retracted length of
+      # stroke + 0.35 m, the gland and piston length of a real cylinder): moment arm
+      # 0.69 m at q4 = -0.6, 0.83 m at 0, 0.57 m at 0.87 (50 deg), 0.37 m at 1.25 rad;
+      # X = 5 mm at q4 = -0.6 and 1.291 m at 1.25 rad. Holding 5000 kg at full horizontal
+      # reach (about 450 kN m with the arm's own weight) needs about 22 MPa at q4 = 0.
+      a: 0.83
+      b: 2.23
+      phi: 1.2607
+      retracted_length: 1.65
+      # Assumption: end stops (X < 0, X > stroke) as a Hunt-Crossley contact
+      # F = delta (k + c delta_dot): k = 2e+8 N/m (a 640 kN stall force penetrates 3 mm),
+      # c = 1e+9 N s/m^2 (restitution about 0.3 at 0.2 m/s).
+      stop_stiffness: 2.0e+8
+      stop_damping: 1.0e+9
+    valve:
+      # Assumption: metering edges open linearly from the overlap to 2.5 cm^2 at full
+      # command (NOTES.md: 1.5-3 cm^2); the same area supply -> port (a_i) and port -> tank
+      # (a_o). 200 L/min through 2.5 cm^2 drops 0.21 MPa.
+      a_i_max: 2.5e-4
+      a_o_max: 2.5e-4
+      # Assumption: open-centre bypass 4 cm^2 at neutral (NOTES.md: 3-5 cm^2), falling
+      # linearly to zero at full stroke; the neutral pump pressure is then about 0.35 MPa.
+      a_e_neutral: 4.0e-4
+      # Assumption: 25 % overlap (NOTES.md: 20-30 % of the full command).
+      overlap: 0.25
+      # Assumption: 50 ms first-order spool (NOTES.md: 30-80 ms).
+      tau_spool: 0.05
+      # Assumption: anti-cavitation make-up check valve tank -> chamber, 5 cm^2.
+      a_makeup: 5.0e-4
+  stick:
+    cylinder:
+      # NOTES.md: 1 x bore 140 mm, rod 95 mm, stroke about 1.5 m. A_i = 154 cm^2,
+      # A_o = 83 cm^2.
+      count: 1
+      bore: 0.140
+      rod: 0.095
+      stroke: 1.50
+      # Assumption: 2 L of hose and dead volume per side (NOTES.md: 1-3 L).
+      dead_volume: 2.0e-3
+      # Mounting triangle as for the boom (q5 in place of q4). Assumption, by the same search
+      # (largest smallest moment arm for q5 in [-1.3, 0] rad, where the stick holds the load
+      # outward; retracted length stroke + 0.4 m, kept 3 cm above |a - b| so that the lower
+      # end stop engages before the moment arm changes sign). One cylinder on a pin triangle
+      # cannot sweep the 2.8 rad of the joint limits [-2.6, 0.2] with a useful arm at full
+      # reach (at q5 = 0 the arm would be 0.25 m or less and 5000 kg could not be held below
+      # the relief), so the stroke covers q5 in [-2.3, 0.1] rad (-132 .. 5.7 deg), which still
+      # admits case 1 (-130 .. 0 deg); outside it the end stops act as the joint limits.
+      # Moment arm 0.31 m at -2.3, 0.34 m at -2.27, 0.76 m at -1.57, 0.75 m at -1.0,
+      # 0.58 m at -0.5, 0.33 m at 0, 0.27 m at 0.1 rad; X = 5 mm at -2.3, 1.477 m at 0.1.
+      # Holding 5000 kg at full reach (94 kN m at q5 = 0, boom level) needs about 19 MPa.
+      a: 0.79
+      b: 2.65
+      phi: 2.5854
+      retracted_length: 1.90
+      # Assumption: end stops as for the boom.
+      stop_stiffness: 2.0e+8
+      stop_damping: 1.0e+9
+    valve:
+      # Assumptions as for the boom valve.
+      a_i_max: 2.5e-4
+      a_o_max: 2.5e-4
+      a_e_neutral: 4.0e-4
+      overlap: 0.25
+      tau_spool: 0.05
+      a_makeup: 5.0e-4

@@ -1,0 +1,46 @@
+# Parameters of monitor_node (loglo_ros.nodes.monitor_node): live tip-over monitoring from
+# the joint states of a machine (simulated or real). ROS 2 params-file layout.
+# SI units and radians throughout (docs/architecture.md).
+/**:
+  ros__parameters:
+    # Machine description; "" = the shipped msg_config/machines/cat215b.yaml.
+    machine_file: ""
+    # Ground slope (rad), > 0 facing uphill. Known to the monitor (a real machine would take
+    # it from an inclinometer on the chassis at rest).
+    slope: 0.0
+    # Payload (kg) assumed until the first payload_mass message arrives (paper case 1: 5000).
+    initial_payload_mass: 5000.0
+    # Where the base tilt comes from: "base_tilt" (std_msgs/Float64 topic), "joint_states"
+    # (the base_tilt entry of joint_states) or "imu" (pitch of imu/data minus the slope).
+    tilt_source: "base_tilt"
+    # JointState names of the machine's joints (a real machine may name them differently).
+    tilt_joint: base_tilt
+    boom_joint: boom
+    stick_joint: stick
+    # Warning thresholds on the margins M_f and -M_r (N m). Assumption: 50 kN m, the moment of
+    # the paper's 5000 kg load moved 1 m further out (5000 kg * 9.81 m/s^2 * 1 m = 49 kN m),
+    # i.e. the warning comes about one metre of reach before the tipping limit.
+    warning_margin_front: 50000.0
+    warning_margin_rear: 50000.0
+    # The warning clears only when both margins are above threshold + hysteresis (N m).
+    # Assumption: 10 kN m (20 % of the threshold), larger than the margin's noise from the
+    # differentiated accelerations at 100 Hz.
+    hysteresis: 10000.0
+    # A measured |base_tilt| above this (rad) counts as tipping (0.5 deg, assumption: above
+    # an inclinometer's noise, far below the paper's 6 deg recovery).
+    tilt_deadband: 0.0087
+    # Input rate expected on joint_states (Hz) and how many missed periods make the input
+    # stale (then tipover/state = stale and the warning is raised: fail closed).
+    expected_rate_hz: 100.0
+    stale_periods: 3
+    # Window (s) of the least-squares polynomial differentiator that estimates the joint
+    # accelerations from the joint-state positions (10 samples at 100 Hz). Assumption: short
+    # against the arm's motions (about 1 s), long enough to smooth 100 Hz quantisation.
+    accel_filter_window: 0.1
+    # diagnostic_msgs/DiagnosticStatus.hardware_id and the /diagnostics period (s).
+    hardware_id: cat215b
+    diagnostic_period: 1.0
+    # tipover/markers: rate (Hz) and the frame they are drawn in.
+    marker_rate_hz: 10.0
+    frame_prefix: ""
+    marker_frame: base_footprint

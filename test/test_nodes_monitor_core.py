@@ -1,0 +1,175 @@
+"""Validation of a real machine's inputs, the warning latch and the monitor state."""
+
+import math
+from types import SimpleNamespace
+
+import pytest
+
+from loglo_ros.nodes.monitor_core import (
+    DropLog,
+    ImuTiltValidator,
+    JointSample,
+    JointStateValidator,
+    MonitorState,
+    Rejection,
+    StaleWatch,
+    StampOrder,
+    WarningLatch,
+    classify,
+    pitch_from_quaternion,
+)
+
+
+def _stamp(t):
+    sec = math.floor(t)
+    return SimpleNamespace(stamp=SimpleNamespace(sec=sec, nanosec=round((t - sec) * 1e9)))
+
+
+def js(t, names=("base_tilt", "boom", "stick"), pos=(0.0, 0.5, -1.0), vel=(0.0, 0.1, 0.2),
+       eff=()):
+    return SimpleNamespace(header=_stamp(t), name=list(names), position=list(pos),
+                           velocity=list(vel), effort=list(eff))
+
+
+def test_a_clean_sample_is_extracted_by_the_mapped_names():
+    v = JointStateValidator(boom_joint="boom_joint", stick_joint="arm_joint")
+    s = v.check(js(1.5, names=("swing", "arm_joint", "boom_joint"), pos=(9.0, -1.0, 0.5),
+                   vel=(0.0, 0.2, 0.1)), now=1.6)
+    assert isinstance(s, JointSample)
+    assert (s.t, s.boom_angle, s.stick_angle, s.boom_rate, s.stick_rate) == (
+        1.5, 0.5, -1.0, 0.1, 0.2)
+    assert s.base_tilt is None and s.unknown == ("swing",)
+
+
+def test_velocities_may_be_absent():
+    s = JointStateValidator().check(js(1.0, vel=()), now=None)
+    assert s.boom_rate is None and s.stick_rate is None and s.base_tilt == 0.0
+
+
+@pytest.mark.parametrize("msg,kind,fieldname,text", [
+    (js(1.0, names=("base_tilt", "boom", "boom")), "duplicate_name", "name", "'boom' appears"),
+    (js(1.0, names=("base_tilt", "boom", "dipper")), "missing_joint", "name", "'stick'"),
+    (js(1.0, pos=(0.0, 0.5)), "length_mismatch", "position", "2 positions for 3 names"),
+    (js(1.0, vel=(0.0, 0.5)), "length_mismatch", "velocity", "2 values for 3 names"),
+    (js(1.0, eff=(1.0,)), "length_mismatch", "effort", "1 values for 3 names"),
+    (js(1.0, pos=(0.0, math.nan, 0.0)), "non_finite", "position[1]", "'boom' is nan"),
+    (js(1.0, vel=(0.0, 0.0, math.inf)), "non_finite", "velocity[2]", "'stick' is inf"),
+    (js(100.0), "future_stamp", "header.stamp", "ahead of the clock"),
+])
+def test_each_bad_joint_state_is_rejected_naming_the_field(msg, kind, fieldname, text):
+    r = JointStateValidator().check(msg, now=1.0)
+    assert isinstance(r, Rejection)
+    assert (r.kind, r.field) == (kind, fieldname)
+    assert text in r.detail
+    assert r.describe("joint_states").startswith(f"joint_states: dropped sample: {fieldname}: ")
+
+
+def test_time_backwards_and_duplicates_are_dropped_then_a_restart_is_accepted():
+    v = JointStateValidator(restart_after=3)
+    assert isinstance(v.check(js(5.0), now=None), JointSample)
+    dup = v.check(js(5.0), now=None)
+    assert dup.kind == "duplicate_stamp"
+    assert v.check(js(4.0), now=None).kind == "time_backwards"
+    assert v.check(js(4.1), now=None).kind == "time_backwards"
+    assert isinstance(v.check(js(4.2), now=None), JointSample)  # third in a row: restart
+    assert v.order.restarted
+    assert isinstance(v.check(js(4.3), now=None), JointSample)
+    assert not v.order.restarted
+
+
+def test_an_unset_stamp_is_named_in_the_hint():
+    o = StampOrder()
+    o.accept(0.0)
+    assert "unset" in o.check(0.0, None).detail
+
+
+def test_a_rejected_sample_does_not_advance_the_stamp():
+    v = JointStateValidator()
+    v.check(js(1.0), now=None)
+    v.check(js(2.0, pos=(0.0, math.nan, 0.0)), now=None)
+    assert isinstance(v.check(js(1.5), now=None), JointSample)
+
+
+def _imu(t, pitch, wy=0.0, scale=1.0, cov0=0.0):
+    x, y, z, w = 0.0, math.sin(pitch / 2), 0.0, math.cos(pitch / 2)
+    return SimpleNamespace(
+        header=_stamp(t),
+        orientation=SimpleNamespace(x=x * scale, y=y * scale, z=z * scale, w=w * scale),
+        orientation_covariance=[cov0] + [0.0] * 8,
+        angular_velocity=SimpleNamespace(x=0.0, y=wy, z=0.0))
+
+
+def test_imu_tilt_removes_the_slope():
+    # Facing downhill on -20 deg with the base tipped 5 deg forward: the nose points
+    # 25 deg down, a pitch of +25 deg about +y.
+    v = ImuTiltValidator(slope=math.radians(-20.0))
+    s = v.check(_imu(1.0, math.radians(25.0), wy=0.3), now=None)
+    assert s.base_tilt == pytest.approx(math.radians(5.0))
+    assert s.rate == 0.3
+
+
+@pytest.mark.parametrize("msg,kind,fieldname", [
+    (_imu(1.0, 0.1, scale=0.5), "bad_quaternion", "orientation"),
+    (_imu(1.0, 0.1, cov0=-1.0), "bad_quaternion", "orientation_covariance[0]"),
+    (_imu(1.0, math.nan), "non_finite", "orientation.y"),
+    (_imu(1.0, 0.1, wy=math.inf), "non_finite", "angular_velocity.y"),
+])
+def test_bad_imu_samples_are_rejected(msg, kind, fieldname):
+    r = ImuTiltValidator().check(msg, now=None)
+    assert (r.kind, r.field) == (kind, fieldname)
+
+
+def test_pitch_sign_nose_down_is_positive():
+    # Rotate x by +0.3 rad about +y: its z becomes negative (nose down).
+    assert pitch_from_quaternion(0.0, math.sin(0.15), 0.0, math.cos(0.15)) == pytest.approx(0.3)
+
+
+def test_warning_latch_has_hysteresis():
+    w = WarningLatch(front_threshold=100.0, rear_threshold=50.0, hysteresis=20.0)
+    assert not w.update(150.0, 100.0)
+    assert w.update(99.0, 100.0)
+    assert w.update(110.0, 100.0)  # above the threshold but inside the band
+    assert not w.update(121.0, 100.0)
+    assert w.update(200.0, 49.0)  # the rear edge raises it too
+    assert not w.update(200.0, 71.0)
+
+
+@pytest.mark.parametrize("kw,expect", [
+    (dict(stale=True, phase="tip_front", base_tilt=0.2), MonitorState.STALE),
+    (dict(phase="overturned", base_tilt=0.5), MonitorState.OVERTURNED),
+    (dict(phase="stable", base_tilt=0.05), MonitorState.TIPPING_FRONT),
+    (dict(phase="stable", base_tilt=-0.05), MonitorState.TIPPING_REAR),
+    (dict(phase="tip_front", base_tilt=0.0), MonitorState.TIPPING_FRONT),
+    (dict(phase="tip_rear", base_tilt=0.0), MonitorState.TIPPING_REAR),
+    (dict(phase="both_lift", base_tilt=0.0, front_margin=-5.0, rear_margin=-1.0),
+     MonitorState.TIPPING_FRONT),
+    (dict(phase="both_lift", base_tilt=0.0, front_margin=-1.0, rear_margin=-5.0),
+     MonitorState.TIPPING_REAR),
+    (dict(phase="stable", base_tilt=0.001, warning=True), MonitorState.WARNING),
+    (dict(phase="stable", base_tilt=0.001), MonitorState.STABLE),
+])
+def test_classify_most_severe_first(kw, expect):
+    args = dict(stale=False, front_margin=1.0, rear_margin=1.0, warning=False,
+                tilt_deadband=0.01)
+    args.update(kw)
+    assert classify(**args) is expect
+
+
+def test_stale_watch_starts_stale_and_clears_on_data():
+    w = StaleWatch(0.03)
+    assert w.stale(0.0)
+    w.feed(1.0)
+    assert not w.stale(1.02)
+    assert w.stale(1.031)
+
+
+def test_drop_log_counts_every_drop_and_rate_limits_lines():
+    log = DropLog(interval=5.0)
+    r = Rejection("non_finite", "position[1]", "joint 'boom' is nan")
+    assert log.record("joint_states", r, 0.0) == (
+        "joint_states: dropped sample: position[1]: joint 'boom' is nan")
+    assert log.record("joint_states", r, 1.0) is None
+    assert log.record("joint_states", r, 2.0) is None
+    line = log.record("joint_states", r, 6.0)
+    assert line.endswith("(3 such drops in the last 6.0 s)")
+    assert log.counts == {"non_finite": 4} and log.total == 4
