@@ -276,6 +276,10 @@ ENERGY_CASES = [
      [-0.1, 0.3, -0.5]),
     ("five_link", lambda: pl.five_link_model(MACHINE, "front", 4000.0),
      [0.0, 0.0, -0.05, 0.5, -1.2], [0.3, 1.0, 0.2, -0.4, 0.6]),
+    # free-floating without gravity: the energy is all in the relative motion (no free fall
+    # to dilute a Coriolis error), with the prismatic-revolute coupling fully exercised
+    ("five_link_no_gravity", lambda: pl.five_link_model(MACHINE, "rear", 2000.0),
+     [0.0, 0.0, 0.1, 0.5, -1.2], [0.3, 1.0, 0.8, -1.4, 2.6]),
 ]
 
 
@@ -284,7 +288,7 @@ ENERGY_CASES = [
 def test_energy_conserved_without_input(name, make, q0, v0):
     model = make()
     n = model.n
-    g = kin.ground_gravity(9.81, -0.2)
+    g = (0.0, 0.0) if name.endswith("no_gravity") else kin.ground_gravity(9.81, -0.2)
     zero = [0.0] * n
 
     def rhs(_t, y):
@@ -302,3 +306,22 @@ def test_energy_conserved_without_input(name, make, q0, v0):
     assert scale > 1e3  # it really moved
     drift = np.abs(energy - energy[0]).max() / scale
     assert drift < 1e-6, drift
+
+
+@pytest.mark.parametrize(("name", "chain_of", "fast_of"), MODELS, ids=IDS)
+def test_delta_matrices_give_the_transform_derivatives_of_eq5(name, chain_of, fast_of):
+    rng = np.random.default_rng(10)
+    chain = chain_of(1000.0)
+    q, _ = _random_state(rng, chain.n)
+    ts = kin.forward_kinematics(chain, q)
+    deltas = kin.delta_matrices(chain, ts)
+    h = 1e-6
+    for i in range(chain.n):
+        e = np.zeros(chain.n)
+        e[i] = h
+        tp = kin.forward_kinematics(chain, q + e)
+        tm = kin.forward_kinematics(chain, q - e)
+        for p in range(1, chain.n + 1):
+            fd = (tp[p] - tm[p]) / (2 * h)
+            expected = deltas[i] @ ts[p] if p > i else np.zeros((4, 4))
+            assert np.allclose(fd, expected, atol=1e-7)

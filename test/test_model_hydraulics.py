@@ -80,7 +80,7 @@ def test_regularised_root_is_odd_continuous_and_tends_to_sqrt():
         assert 0 < reg_root_slope(v, lam) <= lam ** -0.5 + 1e-15
 
 
-@pytest.mark.parametrize("name,q_lo,q_hi", [("boom", -0.6, 1.25), ("stick", -2.3, 0.1)])
+@pytest.mark.parametrize("name,q_lo,q_hi", [("boom", -0.6, 1.25), ("stick", -2.3, 0.19)])
 def test_dxdq_equals_finite_difference_of_x(hyd, name, q_lo, q_hi):
     c = getattr(hyd, name).cylinder
     for q in np.linspace(q_lo, q_hi, 15):
@@ -91,7 +91,7 @@ def test_dxdq_equals_finite_difference_of_x(hyd, name, q_lo, q_hi):
 
 def test_shipped_stroke_covers_the_cylinder_ranges_and_arms_match_the_yaml(hyd):
     check_stroke_covers(hyd.boom, -0.6, 1.25)
-    check_stroke_covers(hyd.stick, -2.3, 0.1)
+    check_stroke_covers(hyd.stick, -2.3, 0.19)
     assert 0.6 <= cylinder_kinematics(hyd.boom.cylinder, 0.0)[1] <= 0.85
     assert 0.7 <= cylinder_kinematics(hyd.stick.cylinder, -1.0)[1] <= 0.8
     with pytest.raises(ConfigError) as exc:
@@ -163,15 +163,43 @@ def test_rhs_agrees_with_flow_diagnostics_and_continuity(hyd):
         dP_i, dP_o, _, tau, P_s = circuit_derivatives(p, hyd, q, qd, s, P_i, P_o, s)
         V_i = c.dead_volume + c.A_i * fl.X
         V_o = c.dead_volume + c.A_o * (c.stroke - fl.X)
+        n_i = fl.Q_net_i - c.A_i * fl.Xdot
+        n_o = c.A_o * fl.Xdot + fl.Q_net_o
         # (13): head gains flow and loses volume as the piston moves out
-        assert dP_i == pytest.approx(hyd.beta / V_i * (fl.Q_net_i - c.A_i * fl.Xdot), rel=1e-9,
+        assert dP_i == pytest.approx(hyd.beta / V_i * n_i * _fade(hyd, P_i, n_i), rel=1e-7,
                                      abs=1e-3)
         # (14): rod side is compressed as the piston moves out
-        assert dP_o == pytest.approx(hyd.beta / V_o * (c.A_o * fl.Xdot + fl.Q_net_o), rel=1e-9,
+        assert dP_o == pytest.approx(hyd.beta / V_o * n_o * _fade(hyd, P_o, n_o), rel=1e-7,
                                      abs=1e-3)
         assert tau == pytest.approx(fl.F * fl.moment_arm, rel=1e-12)
         assert fl.F == pytest.approx(P_i * c.A_i - P_o * c.A_o + fl.F_stop, rel=1e-12)  # (15)
         assert P_s == pytest.approx(fl.P_s)
+
+
+def _fade(h, P, net):
+    """Bulk-modulus factor of an emptying chamber near the vapour pressure."""
+    if net >= 0.0:
+        return 1.0
+    return max(0.0, -math.expm1(-(P - h.P_vapour) / h.cavitation_band))
+
+
+def test_emptying_chamber_settles_at_the_vapour_pressure_not_below(hyd):
+    p = hyd.stick
+    # stick pulled outward at 2 rad/s with the valve closed: the rod side is compressed, the
+    # head side expands faster than the make-up valve can fill it
+    qd = 2.0
+
+    def rhs(t, y):
+        dP_i, dP_o, _, _, _ = circuit_derivatives(p, hyd, -1.0, qd, 0.0, y[0], y[1], 0.0)
+        return [dP_i, dP_o]
+
+    sol = solve_ivp(rhs, (0.0, 0.2), [hyd.P_tank, hyd.P_tank], method="LSODA", rtol=1e-8,
+                    atol=[1.0, 1.0])
+    assert sol.success
+    assert np.min(sol.y[0]) >= hyd.P_vapour - 1.0   # within the integrator's atol
+    assert sol.y[0, -1] == pytest.approx(hyd.P_vapour, abs=2 * hyd.cavitation_band)
+    # far above the floor the fade is invisible: constant beta
+    assert _fade(hyd, hyd.P_tank, -1.0) > 1 - 1e-7
 
 
 def test_moving_piston_with_closed_valve_compresses_the_right_chamber(hyd):
@@ -237,8 +265,8 @@ def test_pressures_stay_bounded_and_finite_under_random_commands(hyd, name, q0):
     assert sol.success
     P = sol.y[2:4]
     assert np.all(np.isfinite(sol.y))
-    # make-up valves keep the chambers above vacuum (-0.1 MPa gauge)
-    assert P.min() > -1.0e5
+    # make-up valves and the cavitation floor keep the chambers at or above P_vapour
+    assert P.min() >= hyd.P_vapour - 10.0   # within the integrator's atol
     # port reliefs hold the chambers to P_relief plus their override (< 1.5 MPa, the YAML)
     assert P.max() < hyd.P_relief + 1.5e6
     # and the supply line never exceeds the main relief

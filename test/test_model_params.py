@@ -72,7 +72,7 @@ def _broken(tmp_path: Path, old: str, new: str) -> tuple[Path, int]:
          "below the boom pivot"),
         ("    inertia: 15500.0 ", "    inertia: 0 ", "links.boom.inertia", "must be > 0"),
         ("    cg: [-0.9, 0.1]", "    cg: [-0.9]", "links.stick.cg", "list of 2 numbers"),
-        ("  stick_angle: [-2.6, 0.2]", "  stick_angle: [0.2, -2.6]", "limits.stick_angle",
+        ("  stick_angle: [-2.3, 0.1]", "  stick_angle: [0.1, -2.3]", "limits.stick_angle",
          "min < max"),
         ("  default_mass: 5000.0", "  default_mass: 9000.0", "payload.default_mass",
          "<= payload.max_mass"),
@@ -115,3 +115,12 @@ def test_missing_top_level_section_is_reported(tmp_path):
 def test_missing_file_is_a_config_error(tmp_path):
     with pytest.raises(ConfigError, match="cannot read file"):
         load_machine(tmp_path / "nope.yaml")
+
+
+def test_joint_range_beyond_the_cylinder_stroke_is_rejected(tmp_path):
+    path, _ = _broken(tmp_path, "  stick_angle: [-2.3, 0.1]", "  stick_angle: [-2.6, 0.2]")
+    with pytest.raises(ConfigError) as info:
+        load_machine(path)
+    msg = str(info.value)
+    assert str(path) in msg and "hydraulics.stick.cylinder" in msg
+    assert info.value.line is not None

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from loglo_ros.model import dynamics as dy
@@ -238,3 +239,102 @@ def test_reading_b_sanity_numbers_for_5000_kg():
     # a 6 deg forward tilt with the load tucked in is recoverable (below the tipping angle)
     assert st.tipping_angle(M, math.radians(50), math.radians(-90), 5000.0, "front") > \
         math.radians(6.5)
+
+
+@pytest.mark.parametrize("edge", ["front", "rear"])
+def test_recovery_limit_bounds_the_tipping_angle_of_every_pose(edge):
+    slope = math.radians(-20)
+    limit = st.recovery_limit_angle(M, 5000.0, edge, slope=slope)
+    lim = M.limits
+    sign = 1.0 if edge == "front" else -1.0
+    best = max(sign * st.tipping_angle(M, q4, q5, 5000.0, edge, slope=slope)
+               for q4 in np.linspace(*lim.boom_angle, 73)
+               for q5 in np.linspace(*lim.stick_angle, 73))
+    # an upper bound over the fine grid, and attained (not a loose constant)
+    assert best - 1e-9 <= sign * limit <= best + 1e-3
+    # at full reach the current-pose angle is far smaller: recovery needs the arm moved
+    assert sign * st.tipping_angle(M, 0.0, 0.0, 5000.0, edge, slope=slope) < sign * limit
+
+
+def _cos_move(t, t0, t1, y0, y1):
+    """Cosine ramp y0 -> y1 over [t0, t1]: (position, rate, acceleration)."""
+    if t <= t0:
+        return y0, 0.0, 0.0
+    if t >= t1:
+        return y1, 0.0, 0.0
+    span = t1 - t0
+    s = math.pi * (t - t0) / span
+    k = 0.5 * (y1 - y0)
+    return y0 + k * (1 - math.cos(s)), k * math.sin(s) * math.pi / span, \
+        k * math.cos(s) * (math.pi / span) ** 2
+
+
+def _case1_base_motion(curl_seconds, payload=5000.0):
+    """Reading B case 1, rigid bodies, arm on prescribed smooth paths (NOTES.md's test).
+
+    q4: 50 -> 0 deg and q5: -130 -> 0 deg between t = 1 and 10 s; when the base passes 6 deg of
+    forward tilt the stick curls to -90 deg in ``curl_seconds``. The base follows the phase-2b
+    base equation D_33 a3 + D_34 a4 + D_35 a5 + b3 = 0 from the moment M_f first goes negative.
+    Returns (onset time, time at 6 deg, peak tilt deg, back-to-rest time or None).
+    """
+    d = math.radians
+
+    def arm(t, t_curl):
+        q4 = _cos_move(t, 1.0, 10.0, d(50), 0.0)
+        if t_curl is not None and t > t_curl:
+            return q4, _cos_move(t, t_curl, t_curl + curl_seconds, 0.0, d(-90))
+        return q4, _cos_move(t, 1.0, 10.0, d(-130), 0.0)
+
+    def m_f(t):
+        (a, b, c), (e, f, h) = arm(t, None)
+        return st.moments(M, a, e, b, f, c, h, payload)[0]
+
+    grid = np.linspace(1.0, 12.0, 221)
+    k = next(i for i, t in enumerate(grid) if m_f(t) < 0)
+    onset = brentq(m_f, grid[k - 1], grid[k])
+    model = pl.phase2_model(M, "front", payload)
+    g = kin.ground_gravity(G, 0.0)
+    state = {"t_curl": None}
+
+    def rhs(t, y):
+        (q4, v4, a4), (q5, v5, a5) = arm(t, state["t_curl"])
+        dm, b = model.terms((y[0], q4, q5), (y[1], v4, v5), g)
+        return [y[1], -(dm[0][1] * a4 + dm[0][2] * a5 + b[0]) / dm[0][0]]
+
+    def six_deg(t, y):
+        return -y[0] - d(6)
+    six_deg.terminal = True
+    six_deg.direction = 1
+    first = solve_ivp(rhs, (onset, 20.0), [0.0, 0.0], events=six_deg, max_step=0.02,
+                      rtol=1e-9, atol=1e-12)
+    t6 = float(first.t_events[0][0])
+    state["t_curl"] = t6
+
+    def landed(t, y):
+        return y[0]
+    landed.terminal = True
+    landed.direction = 1
+
+    def gone(t, y):
+        return -y[0] - d(30)
+    gone.terminal = True
+    second = solve_ivp(rhs, (t6, 30.0), first.y[:, -1], events=[landed, gone], max_step=0.02,
+                       rtol=1e-9, atol=1e-12)
+    peak = math.degrees(-min(second.y[0].min(), first.y[0].min()))
+    back = float(second.t_events[0][0]) if len(second.t_events[0]) else None
+    return onset, t6, peak, back
+
+
+def test_case_1_rigid_body_story_matches_notes():
+    """NOTES.md: tips over the front edge before 10 s, passes 6 deg at about 12.3 s; curling the
+    stick in 1.5 s peaks at about 6.5 deg and lands again at about 14.6 s; in 2.5 s about
+    13 deg and still recovers; in 3.5 s it goes over."""
+    onset, t6, peak, back = _case1_base_motion(1.5)
+    assert 7.0 < onset < 10.0          # NOTES: about 9.1 s (profile-dependent)
+    assert 11.5 < t6 < 13.0            # NOTES: about 12.3 s
+    assert 6.0 < peak < 7.5            # NOTES: about 6.5 deg
+    assert back is not None and 13.8 < back < 15.5   # NOTES: about 14.6 s
+    _, _, peak, back = _case1_base_motion(2.5)
+    assert 11.0 < peak < 15.0 and back is not None   # NOTES: about 13 deg, recovers
+    _, _, peak, back = _case1_base_motion(3.5)
+    assert back is None and peak > 29.9               # NOTES: the base went over

@@ -24,6 +24,10 @@ triggers:
   - name: drop
     when: {moment_front: {below: -1000.0}}
     payload_mass: 100.0
+  - name: stop
+    after: retract
+    when: {stick_angle_deg: {below: -90.0}}
+    commands: {boom: 0.25}
 """
 
 
@@ -77,3 +81,12 @@ def test_kinematic_scenarios_are_refused(tmp_path):
     with pytest.raises(ConfigError, match="joint trajectories") as e:
         PlayerCore(load_scenario(p))
     assert "k.yaml" in str(e.value)
+
+
+def test_a_trigger_with_after_waits_for_the_named_trigger(core):
+    curled = {"base_tilt": 0.0, "stick_angle": math.radians(-100.0)}
+    assert core.step(3.5, curled).fired == ()  # retract has not fired
+    both = {"base_tilt": math.radians(7.0), "stick_angle": math.radians(-100.0)}
+    assert core.step(3.6, both).fired == ("retract",)
+    s = core.step(3.7, both)
+    assert s.fired == ("stop",) and s.commands["boom"] == 0.25

@@ -61,7 +61,7 @@ def test_payload_checks():
     assert check_payload(9000.0, 8000.0)[0] == 8000.0
 
 
-def test_pacer_maps_wall_time_to_ticks_and_counts_skips():
+def test_pacer_maps_wall_time_to_ticks():
     p = Pacer(rate_hz=100.0, rtf=4.0)
     assert p.wall_period == pytest.approx(0.0025)
     assert p.due(0.0) is None  # not started
@@ -69,7 +69,20 @@ def test_pacer_maps_wall_time_to_ticks_and_counts_skips():
     assert p.due(10.0) == 0
     assert p.due(10.001) is None
     assert p.due(10.0025) == 1
-    assert p.due(10.0101) == 4 and p.skipped == 2
+    assert p.due(10.0076) == 3  # two ticks behind: within max_lag, caught up
+    assert p.slips == 0
+    assert p.sim_time(10.01) == pytest.approx(0.04)
+
+
+def test_pacer_slips_instead_of_skipping_when_far_behind():
+    p = Pacer(rate_hz=100.0, rtf=1.0, max_lag=2)
+    p.start(0.0)
+    assert p.due(0.0) == 0
+    assert p.due(0.1) == 1  # 10 ticks late: the next tick, and time slips by 0.09 s
+    assert p.slips == 1 and p.slipped == pytest.approx(0.09)
+    assert p.due(0.105) is None
+    assert p.due(0.11) == 2
+    assert p.achieved_rtf(0.11) == pytest.approx(0.02 / 0.11)
 
 
 def test_quaternion_about_y():

@@ -179,7 +179,7 @@ def test_centres_of_mass_equal_table_ii_in_frames_3_4_5(robot, machine):
     for q4, q5 in rng.uniform(-1.5, 1.0, (10, 2)):
         poses = fk(robot, {"boom": q4, "stick": q5})
 
-        def com(link):
+        def com(link, poses=poses):
             o = links[link].find("inertial/origin")
             return _xz(poses[link], _floats(o.get("xyz")))[0]
 

@@ -140,7 +140,7 @@
     <child link="stick_link"/>
     <origin xyz="5.2 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-2.6" upper="0.2" effort="200000.0" velocity="1.5"/>
+    <limit lower="-2.3" upper="0.1" effort="200000.0" velocity="1.5"/>
   </joint>
 
   <link name="stick_link">

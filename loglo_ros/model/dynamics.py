@@ -47,6 +47,7 @@ __all__ = [
     "bias",
     "christoffel",
     "coriolis_matrix",
+    "edge_b_offset",
     "five_link_chain",
     "folded_stick",
     "forward_dynamics",

@@ -41,7 +41,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
 import numpy as np
-from scipy.integrate import LSODA, RK45, BDF, DOP853, Radau
+from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 from scipy.optimize import brentq
 
 from .errors import IntegrationError
@@ -132,14 +132,19 @@ class Plant(Protocol):
 
     def energy(self, phase: Phase, tilt: float, q4: float, q5: float, w: float, v4: float,
                v5: float, m_p: float) -> tuple[float, float]:
-        """(kinetic, potential) energy in J; potential zero with the base at rest, arm at
-        q = 0, measured along gravity."""
+        """(kinetic, potential) energy in J.
+
+        Potential zero with the base at rest, arm at q = 0, measured along gravity.
+        """
 
 
 @dataclass(frozen=True)
 class ImpactOutcome:
-    """What the plant's impact map returns (step 5 decided): the phase after, and the
-    velocities (tilt rate, q4 dot, q5 dot) after; energies J; impulse N s (ground, at B)."""
+    """What the plant's impact map returns (step 5 decided).
+
+    The phase after, and the velocities (tilt rate, q4 dot, q5 dot) after; energies J; impulse N s
+    (ground, at B).
+    """
 
     phase_after: Phase
     w_after: float
@@ -190,6 +195,8 @@ class SimState:
 
     ``events``: the events recorded since the previous :meth:`Simulator.advance_to`.
     Moments are computed with the base held at its current tilt (exact in phase 1).
+    ``base_tilt_acc``, ``boom_acc``, ``stick_acc`` (rad/s^2) extend the architecture's field
+    list (appended, so the CSV keeps its documented leading columns).
     """
 
     t: float
@@ -215,6 +222,9 @@ class SimState:
     boom_command: float
     stick_command: float
     payload_mass: float
+    base_tilt_acc: float = 0.0
+    boom_acc: float = 0.0
+    stick_acc: float = 0.0
     events: tuple[HybridEvent, ...] = ()
 
 
@@ -229,8 +239,11 @@ JointProfile = Schedule | Quintic
 
 @dataclass(frozen=True)
 class Inputs:
-    """What drives the machine over one segment: spool command profiles (hydraulics), joint
-    profiles (kinematic mode) and the payload (kg). Smooth in time inside a segment."""
+    """What drives the machine over one segment.
+
+    Spool command profiles (hydraulics), joint profiles (kinematic mode) and the payload (kg).
+    Smooth in time inside a segment.
+    """
 
     boom_command: JointProfile
     stick_command: JointProfile
@@ -366,15 +379,19 @@ def guard_tip_rear(ctx: _Context, inp: Inputs, t: float, y: Sequence[float]) -> 
 
 
 def guard_touchdown(ctx: _Context, inp: Inputs, t: float, y: Sequence[float]) -> float:
-    """Phase 2 -> impact when the base tilt returns to zero (rad); the direction is set by
-    the edge: downward for 2b (tilt > 0), upward for 2a (tilt < 0)."""
+    """Phase 2 -> impact when the base tilt returns to zero (rad); the direction is set by the edge.
+
+    Downward for 2b (tilt > 0), upward for 2a (tilt < 0).
+    """
     return y[TILT]
 
 
 def guard_overturn(edge: Phase, ctx: _Context, inp: Inputs, t: float, y: Sequence[float]
                    ) -> float:
-    """Phase 2 -> OVERTURNED when |tilt| passes the tipping angle of the current pose (rad):
-    value |tilt| - tipping_angle, crossing upward. Beyond it gravity turns the machine over."""
+    """Phase 2 -> OVERTURNED when |tilt| passes the tipping angle of the current pose (rad).
+
+    Value |tilt| - tipping_angle, crossing upward. Beyond it gravity turns the machine over.
+    """
     q4, q5, _, _ = arm_state(ctx, inp, t, y)
     theta = ctx.plant.tipping_angle(edge, q4, q5, inp.payload_mass)
     tilt = y[TILT] if edge is Phase.TIP_FRONT else -y[TILT]
@@ -392,10 +409,13 @@ def reset_tip_onset(y: np.ndarray) -> np.ndarray:
 
 def reset_impact(ctx: _Context, inp: Inputs, edge: Phase, t: float, y: np.ndarray
                  ) -> tuple[np.ndarray, ImpactOutcome]:
-    """Phase 2 -> impact of the free edge (eq. (A13), five-link model, plastic), then step 5:
-    rest on both edges (phase 1) or turn over the other edge (rocking). Positions unchanged,
-    the tilt snapped to exactly zero; velocities from the plant's impact law. Kinematic mode:
-    the arm is held to its trajectory through the impact (arm_locked)."""
+    """Phase 2 -> impact of the free edge (eq.
+
+    (A13), five-link model, plastic), then step 5: rest on both edges (phase 1) or turn over the
+    other edge (rocking). Positions unchanged, the tilt snapped to exactly zero; velocities from the
+    plant's impact law. Kinematic mode: the arm is held to its trajectory through the impact
+    (arm_locked).
+    """
     q4, q5, v4, v5 = arm_state(ctx, inp, t, y)
     out = ctx.plant.impact(edge, q4, q5, y[W], v4, v5, inp.payload_mass,
                            arm_locked=ctx.hyd is None)
@@ -493,6 +513,7 @@ class Simulator:
         self._breaks: list[float] = []       # future times where inputs jump, sorted
         self._timed_payload: list[tuple[float, float]] = []
         self._triggers: list[Trigger] = []
+        self._fired: set[str] = set()
         self._cmd_sched: dict[str, Schedule] = {}
         self._events: list[HybridEvent] = []
         self._reported = 0
@@ -552,8 +573,10 @@ class Simulator:
         self._change_inputs(replace(self._inp, **{key: schedule}))
 
     def set_joint_trajectory(self, joint: str, profile: JointProfile) -> None:
-        """Kinematic mode: ``joint`` ("boom" or "stick") follows ``profile`` (rad, absolute
-        times). Its value at the current time should equal the current angle."""
+        """Kinematic mode: ``joint`` ("boom" or "stick") follows ``profile`` (rad, absolute times).
+
+        Its value at the current time should equal the current angle.
+        """
         self._check_circuit(joint)
         if self.hydraulics:
             raise ValueError("joint trajectories need hydraulics=False")
@@ -609,6 +632,7 @@ class Simulator:
         other._ctx = self._ctx
         other._events = list(self._events)
         other._triggers = list(self._triggers)
+        other._fired = set(self._fired)
         other._timed_payload = list(self._timed_payload)
         other._breaks = list(self._breaks)
         other._cmd_sched = dict(self._cmd_sched)
@@ -741,6 +765,8 @@ class Simulator:
             gs.append(_Guard("overturn", lambda t, y: guard_overturn(edge, ctx, inp, t, y),
                              +1, "overturn"))
         for trig in self._triggers:
+            if trig.after is not None and trig.after not in self._fired:
+                continue
             gs.append(_Guard(f"trigger:{trig.name}", self._trigger_fn(trig), +1, "trigger",
                              trig))
         return gs
@@ -863,9 +889,12 @@ class Simulator:
         self._begin_segment(te, z, out.phase_after, check_entry=True)
 
     def _fire_trigger(self, trig: Trigger, t: float, y: np.ndarray) -> None:
-        """A trigger fires once: new command schedules (relative times), joint moves,
-        payload; the integration restarts at ``t`` with the new inputs."""
+        """A trigger fires once: new command schedules (relative times), joint moves, payload.
+
+        The integration restarts at ``t`` with the new inputs.
+        """
         self._triggers = [x for x in self._triggers if x is not trig]
+        self._fired.add(trig.name)
         inp = self._inp
         y = self._sync_kinematic(t, y.copy())
         for circuit, sched in trig.commands.items():
@@ -911,9 +940,11 @@ class Simulator:
         y = piece.y(t).copy()
         q4, q5, v4, v5 = arm_state(ctx, inp, t, y)
         y[Q4], y[Q5], y[V4], y[V5] = q4, q5, v4, v5
+        acc_base = 0.0
         if piece.phase in (Phase.TIP_FRONT, Phase.TIP_REAR):
             dy = rhs_tipping(piece.phase, ctx, inp, t, y)
             a4, a5 = dy[V4], dy[V5]
+            acc_base = float(dy[W])
             if ctx.hyd is None:
                 D, b = ctx.plant.phase2(piece.phase, y[TILT], q4, q5, y[W], v4, v5,
                                         inp.payload_mass)
@@ -939,13 +970,14 @@ class Simulator:
             t=t, phase=piece.phase, base_tilt=float(y[TILT]), boom_angle=float(q4),
             stick_angle=float(q5), base_tilt_rate=float(y[W]), boom_rate=float(v4),
             stick_rate=float(v5), boom_torque=float(tau4), stick_torque=float(tau5),
-            moment_front=m.moment_front, moment_rear=m.moment_rear,
+            moment_front=float(m.moment_front), moment_rear=float(m.moment_rear),
             energy_stability_front=m.energy_stability_front,
             energy_stability_rear=m.energy_stability_rear,
             force_angle_front=m.force_angle_front, force_angle_rear=m.force_angle_rear,
             boom_p_in=float(pres[0]), boom_p_out=float(pres[1]), stick_p_in=float(pres[2]),
             stick_p_out=float(pres[3]), boom_command=ub, stick_command=us,
-            payload_mass=inp.payload_mass, events=events)
+            payload_mass=inp.payload_mass, base_tilt_acc=acc_base, boom_acc=float(a4),
+            stick_acc=float(a5), events=events)
 
 
 _MOVING = (Phase.STABLE, Phase.TIP_FRONT, Phase.TIP_REAR)

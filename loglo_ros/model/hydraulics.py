@@ -17,9 +17,11 @@ Both signs with one set of equations. The valve has four metering edges, supply 
 rod to tank (BT), supply to rod (PB) and head to tank (AT); PA and BT open for ``s > 0``, PB and
 AT for ``s < 0``, each area a function of ``max(+-s, 0)``. Eq. (10) is the PA (s > 0) or PB
 (s < 0) edge, eq. (11) the BT or AT edge, so for ``s < 0`` the paper's "inlet" is the rod side
-and its "outlet" the head side, with no branch in the code. The net flow into each chamber is
-the sum over the edges that touch it, and eqs. (13)-(14) are written for the head and rod
-chambers (``V_i = V_dead + A_i X``, ``V_o = V_dead + A_o (stroke - X)``).
+and its "outlet" the head side: the same expressions with the edge areas exchanged, no
+separate model per sign. ``P_i``/``P_o`` therefore always name the head/rod chambers (the
+simulator's ``*_p_in``/``*_p_out``), whatever the sign of the spool. The net flow into each
+chamber is the sum over the edges that touch it, and eqs. (13)-(14) are written for the head
+and rod chambers (``V_i = V_dead + A_i X``, ``V_o = V_dead + A_o (stroke - X)``).
 
 Supply pressure. ``P_s`` is *algebraic*: each evaluation solves the flow balance of eq. (12),
 ``Q_pump = Q_e + Q_PA + Q_PB + Q_relief`` for ``P_s`` (safeguarded Newton on a monotone scalar
@@ -35,7 +37,12 @@ Bounds by physical means, no clipping of the state:
   ``port_relief_gain`` (m^3/s per Pa): an external or inertial load can push a chamber above
   ``P_relief`` only by the override ``Q / port_relief_gain``;
 - anti-cavitation make-up check valves from tank into each chamber (orifice ``a_makeup``),
-  which hold the chamber pressure near ``P_tank`` when a running load empties it.
+  which hold the chamber pressure near ``P_tank`` when a running load empties it;
+- cavitation: while a chamber is being emptied its effective bulk modulus fades as
+  ``beta (1 - exp(-(P - P_vapour) / cavitation_band))`` (released air and vapour make the oil
+  compliant), so a chamber emptied faster than the make-up valve can refill it settles at
+  ``P_vapour`` (about absolute zero) instead of going below it. Working pressures (above
+  ``P_vapour + 20 cavitation_band``) see the constant ``beta``.
 
 Square roots are regularised, ``root(dp) = dp / (dp^2 + dp_lam^2)^(1/4)``: odd, smooth, equal
 to ``sign(dp) sqrt(|dp|)`` for ``|dp| >> dp_lam`` and linear (laminar) near zero, with bounded
@@ -48,13 +55,14 @@ Mounting geometry, eq. (16): ``L(q) = sqrt(a^2 + b^2 - 2 a b cos(q + phi))`` is 
 length, ``X = L - L_min`` the extension and ``dX/dq = a b sin(q + phi) / L`` the moment arm (m).
 ``tau = F dX/dq`` with ``F = P_i A_i - P_o A_o + F_stop`` (eq. (15)).
 
-Speed: the per-circuit functions take and return plain floats (``math``, no numpy) so that M4's
-integrator can call them from its right-hand side.
+Speed: the per-circuit functions take and return plain floats (``math``, no numpy) so that the
+integrator can call them from its right-hand side (``benchmarks/bench_hydraulics.py``).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
@@ -124,7 +132,8 @@ class HydraulicParams:
 
     ``beta`` Pa, pressures Pa (gauge), ``Q_pump`` m^3/s per pump section (one section per
     circuit), ``k`` the orifice coefficient Cd sqrt(2/rho) (m^1.5 kg^-0.5), ``dp_lam`` Pa,
-    ``port_relief_gain`` m^3/(s Pa).
+    ``port_relief_gain`` m^3/(s Pa), ``P_vapour`` Pa (gauge, the floor of chamber pressures),
+    ``cavitation_band`` Pa (width over which the bulk modulus of an emptying chamber fades).
     """
 
     boom: CircuitParams
@@ -137,6 +146,8 @@ class HydraulicParams:
     Q_pump: float
     k: float
     dp_lam: float
+    P_vapour: float
+    cavitation_band: float
 
 
 # -- elementary pieces --------------------------------------------------------------------
@@ -388,8 +399,20 @@ def circuit_derivatives(p: CircuitParams, h: HydraulicParams, q: float, qdot: fl
         V_i = 0.5 * c.dead_volume
     if V_o < 0.5 * c.dead_volume:
         V_o = 0.5 * c.dead_volume
-    dP_i = h.beta / V_i * (qi - c.A_i * Xdot)                      # (13)
-    dP_o = h.beta / V_o * (c.A_o * Xdot + qo)                      # (14), qo = -Q_o
+    ni = qi - c.A_i * Xdot
+    no = c.A_o * Xdot + qo
+    dP_i = h.beta / V_i * ni                                       # (13)
+    dP_o = h.beta / V_o * no                                       # (14), qo = -Q_o
+    # cavitation: an emptying chamber near the vapour pressure loses its stiffness
+    band = h.cavitation_band
+    if ni < 0.0:
+        x = P_i - h.P_vapour
+        if x < 20.0 * band:
+            dP_i *= -math.expm1(-x / band) if x > 0.0 else 0.0
+    if no < 0.0:
+        x = P_o - h.P_vapour
+        if x < 20.0 * band:
+            dP_o *= -math.expm1(-x / band) if x > 0.0 else 0.0
     F = P_i * c.A_i - P_o * c.A_o                                  # (15)
     if X < 0.0 or X > c.stroke:
         F += end_stop_force(c, X, Xdot)
@@ -401,15 +424,20 @@ def circuit_derivatives(p: CircuitParams, h: HydraulicParams, q: float, qdot: fl
 
 
 def derivatives(h: HydraulicParams, q4: float, q5: float, q4dot: float, q5dot: float,
-                y: tuple[float, ...] | list[float], u_boom: float, u_stick: float
+                y: Sequence[float], u_boom: float, u_stick: float
                 ) -> tuple[float, float, float, float, float, float, float, float]:
     """Both circuits. ``y = (P_i_boom, P_o_boom, s_boom, P_i_stick, P_o_stick, s_stick)``.
 
     Returns the six state rates in the same order followed by the torques ``tau4``, ``tau5``
-    (N m) on the boom and stick joints.
+    (N m) on the boom and stick joints. numpy inputs are converted to Python floats first
+    (scalar arithmetic on numpy floats is about three times slower).
     """
-    b = circuit_derivatives(h.boom, h, q4, q4dot, y[2], y[0], y[1], u_boom)
-    t = circuit_derivatives(h.stick, h, q5, q5dot, y[5], y[3], y[4], u_stick)
+    if hasattr(y, "tolist"):
+        y = y.tolist()
+    b = circuit_derivatives(h.boom, h, float(q4), float(q4dot), y[2], y[0], y[1],
+                            float(u_boom))
+    t = circuit_derivatives(h.stick, h, float(q5), float(q5dot), y[5], y[3], y[4],
+                            float(u_stick))
     return b[0], b[1], b[2], t[0], t[1], t[2], b[3], t[3]
 
 
@@ -496,7 +524,7 @@ def check_stroke_covers(p: CircuitParams, q_min: float, q_max: float, *,
 # -- loading ------------------------------------------------------------------------------
 
 _TOP = ("beta", "P_tank", "P_relief", "relief_crack", "port_relief_gain", "Q_pump",
-        "orifice_coefficient", "dp_laminar", "boom", "stick")
+        "orifice_coefficient", "dp_laminar", "P_vapour", "cavitation_band", "boom", "stick")
 _CYL = ("count", "bore", "rod", "stroke", "dead_volume", "a", "b", "phi", "retracted_length",
         "stop_stiffness", "stop_damping")
 _VALVE = ("a_i_max", "a_o_max", "a_e_neutral", "overlap", "tau_spool", "a_makeup")
@@ -553,7 +581,7 @@ def hydraulics_from_mapping(mapping: Any, src: Source | None = None, key: str = 
     Raises :class:`ConfigError` naming file, key, line and rule for unknown or missing keys,
     wrong types, non-positive values, ``overlap`` outside [0, 0.95], ``rod >= bore``, an
     impossible mounting triangle, or pressures out of order
-    (``0 <= P_tank < relief_crack < P_relief``).
+    (``P_vapour < P_tank < relief_crack < P_relief``, ``P_tank >= 0``).
     """
     src = src or Source()
     d = src.mapping(mapping, key)
@@ -565,6 +593,9 @@ def hydraulics_from_mapping(mapping: Any, src: Source | None = None, key: str = 
         raise src.error(f"{key}.relief_crack", f"must be > P_tank {P_tank:g}, got {crack:g}")
     if not crack < P_relief:
         raise src.error(f"{key}.relief_crack", f"must be < P_relief {P_relief:g}, got {crack:g}")
+    P_vap = src.number(d, key, "P_vapour", minimum=-1.01325e5)
+    if not P_vap < P_tank:
+        raise src.error(f"{key}.P_vapour", f"must be < P_tank {P_tank:g}, got {P_vap:g}")
     return HydraulicParams(
         boom=_circuit(d["boom"], src, key, "boom"),
         stick=_circuit(d["stick"], src, key, "stick"),
@@ -576,4 +607,6 @@ def hydraulics_from_mapping(mapping: Any, src: Source | None = None, key: str = 
         Q_pump=src.number(d, key, "Q_pump", positive=True),
         k=src.number(d, key, "orifice_coefficient", positive=True),
         dp_lam=src.number(d, key, "dp_laminar", positive=True),
+        P_vapour=P_vap,
+        cavitation_band=src.number(d, key, "cavitation_band", positive=True),
     )

@@ -35,6 +35,7 @@ __all__ = [
     "ImpactResult",
     "base_impact",
     "edge_b_jacobian",
+    "five_link_state",
     "plastic_impact",
     "plastic_impulse",
 ]
@@ -77,8 +78,9 @@ class ImpactResult:
     """What an impact of edge B did.
 
     Five-link velocities (q1..q5 rates) before and after, the generalized impulse D dq (N s,
-    N m s), the contact impulse lambda at edge B (N s, ground x and y; three components,
-    edge A x, y then the base rotation, when the machine comes to rest on both edges), the
+    N m s), the ground's contact impulse (N s, ground frame): (x, y) at edge B when the base
+    goes on turning on B; (x, y at A, y at B) when it comes to rest on both edges (the
+    horizontal share between the edges is indeterminate, all of it is reported at A), the
     kinetic energies (J), and what follows: ``phase`` with its model's state ``q``, ``v``
     (phase 1: (q4, q5); phase 2: (q3, q4, q5) about ``pivot_edge``).
     """
@@ -98,6 +100,17 @@ class ImpactResult:
     rests: bool
 
 
+def five_link_state(q: Sequence[float],
+                    v: Sequence[float]) -> tuple[list[float], list[float]]:
+    """Map a phase-2 state (q3, q4, q5), rates, about edge A to the five-link state.
+
+    Edge A is pinned at the ground-frame origin before the impact: q1 = q2 = 0 and their rates
+    are zero; q3 (= -base_tilt) and the arm carry over unchanged.
+    """
+    return ([0.0, 0.0, float(q[0]), float(q[1]), float(q[2])],
+            [0.0, 0.0, float(v[0]), float(v[1]), float(v[2])])
+
+
 def base_impact(machine: Machine, edge_a: str, q: Sequence[float], v: Sequence[float],
                 payload_mass: float, *, rest_rate_tolerance: float | None = None) -> ImpactResult:
     """Reset map of a phase-2 base (turning on ``edge_a``) whose edge B hits the ground.
@@ -110,8 +123,8 @@ def base_impact(machine: Machine, edge_a: str, q: Sequence[float], v: Sequence[f
     tol = machine.impact.rest_rate_tolerance if rest_rate_tolerance is None \
         else float(rest_rate_tolerance)
     q3, q4, q5 = (float(x) for x in q)
-    qf = [0.0, 0.0, q3, q4, q5]
-    vf = np.array([0.0, 0.0, float(v[0]), float(v[1]), float(v[2])])
+    qf, vl = five_link_state(q, v)
+    vf = np.array(vl)
     model = five_link_model(machine, edge_a, payload_mass)
     d = model.mass_matrix(qf)
     jb = edge_b_jacobian(machine, edge_a, q3)
@@ -123,7 +136,9 @@ def base_impact(machine: Machine, edge_a: str, q: Sequence[float], v: Sequence[f
     a_normal = float(v_one[1])
     rests = abs(w3) < tol or a_normal < 0.0
     if rests:
-        jab = np.eye(5)[:3]
+        # edge A fixed (x and y) and edge B's normal velocity zero: the base cannot move.
+        # lambda = (horizontal impulse, all assigned to A; normal at A; normal at B)
+        jab = np.vstack([np.eye(5)[:2], jb[1:2]])
         v_after, lam = plastic_impulse(d, jab, vf)
         v_after[:3] = 0.0  # exactly zero (they are to rounding)
         phase = Phase.STABLE

@@ -24,16 +24,26 @@ REVOLUTE = "R"
 PRISMATIC = "P"
 
 __all__ = [
+    "EDGES",
+    "FRONT",
     "PRISMATIC",
+    "REAR",
     "REVOLUTE",
     "Body",
     "Chain",
     "DHRow",
+    "base_gravity",
+    "base_tilt_from_q3",
+    "check_edge",
     "delta_matrices",
     "dh_transform",
+    "fixed_transform",
     "forward_kinematics",
+    "ground_gravity",
+    "other_edge",
     "point_jacobian",
     "point_position",
+    "q3_from_base_tilt",
     "skew",
 ]
 

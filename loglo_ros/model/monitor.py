@@ -122,8 +122,10 @@ class ModelPlant:
 
     def moments(self, tilt: float, q4: float, q5: float, v4: float, v5: float, a4: float,
                 a5: float, m_p: float) -> tuple[float, float]:
-        """(M_f, M_r) N m with the base at rest at ``tilt``: minus the base-joint torque each
-        edge's phase-2 model needs to hold the base still."""
+        """(M_f, M_r) N m with the base at rest at ``tilt``.
+
+        Minus the base-joint torque each edge's phase-2 model needs to hold the base still.
+        """
         _, mf, mr = self.models(m_p)
         q = (-tilt, q4, q5)
         v = (0.0, v4, v5)
@@ -134,9 +136,10 @@ class ModelPlant:
         return m_f, m_r
 
     def tipping_angle(self, edge: Phase, q4: float, q5: float, m_p: float) -> float:
-        """Tilt magnitude (rad) past which no arm pose can bring the base back: the largest
-        tipping angle (:func:`stability.tipping_angle`) over a 9 x 9 grid of arm poses within
-        the joint limits, for payload ``m_p``. The current pose (q4, q5) is included.
+        """Tilt magnitude (rad) past which no arm pose can bring the base back.
+
+        The largest tipping angle (:func:`stability.tipping_angle`) over a 9 x 9 grid of arm poses
+        within the joint limits, for payload ``m_p``. The current pose (q4, q5) is included.
 
         Why not the current pose alone: with the load far out the total centre of gravity is
         over the front edge at a fraction of a degree, yet the paper's case 1 recovers from 6
@@ -219,8 +222,11 @@ class ModelPlant:
 
     def energy(self, phase: Phase, tilt: float, q4: float, q5: float, w: float, v4: float,
                v5: float, m_p: float) -> tuple[float, float]:
-        """(kinetic, potential) J. Potential from the centres of mass in the ground frame
-        (datum: the boom pivot at rest), so it is continuous across phases."""
+        """(kinetic, potential) J.
+
+        Potential from the centres of mass in the ground frame (datum: the boom pivot at rest), so
+        it is continuous across phases.
+        """
         edge = Phase.TIP_REAR if tilt < 0.0 or phase is Phase.TIP_REAR else Phase.TIP_FRONT
         model = self._edge_model(edge, m_p)
         q = (-tilt, q4, q5)
@@ -235,8 +241,10 @@ class ModelPlant:
     def mass_points(self, tilt: float, q4: float, q5: float, v4: float, v5: float,
                     a4: float, a5: float, m_p: float
                     ) -> tuple[float, tuple[float, float], tuple[float, float]]:
-        """Total mass (kg), centre of mass (ground frame, m) and sum m_i a_i (N) with the
-        base at rest at ``tilt`` and the arm moving (v, a)."""
+        """Total mass (kg), centre of mass (ground frame, m) and sum m_i a_i (N).
+
+        With the base at rest at ``tilt`` and the arm moving (v, a).
+        """
         edge = Phase.TIP_REAR if tilt < 0.0 else Phase.TIP_FRONT
         model = self._edge_model(edge, m_p)
         ex, ey = self.edge[edge]
@@ -244,8 +252,8 @@ class ModelPlant:
         pts, cs, acc = model._pose(q, (0.0, v4, v5))  # noqa: SLF001 - M1's closed form
         ms = model.masses
         mt = sum(ms)
-        cx = sum(m * c[0] for m, c in zip(ms, cs)) / mt + ex
-        cy = sum(m * c[1] for m, c in zip(ms, cs)) / mt + ey
+        cx = sum(m * c[0] for m, c in zip(ms, cs, strict=True)) / mt + ex
+        cy = sum(m * c[1] for m, c in zip(ms, cs, strict=True)) / mt + ey
         # joint accelerations add alpha_j z x (c_p - P_j) for the arm joints j <= p
         fx = fy = 0.0
         for p in range(3):
@@ -279,8 +287,11 @@ def make_plant(machine: Any, slope: float) -> ModelPlant:
 
 def _constrained_impact(D: np.ndarray, J: np.ndarray, v: np.ndarray, target: np.ndarray
                         ) -> tuple[np.ndarray, np.ndarray]:
-    """Impulsive velocity change making J v_after = target: eq. (A13) generalised,
-    dv = D^-1 J^T (J D^-1 J^T)^-1 (target - J v). Returns (v_after, impulse lambda)."""
+    """Impulsive velocity change making J v_after = target: eq.
+
+    (A13) generalised, dv = D^-1 J^T (J D^-1 J^T)^-1 (target - J v). Returns (v_after, impulse
+    lambda).
+    """
     Dinv_Jt = np.linalg.solve(D, J.T)
     lam = np.linalg.solve(J @ Dinv_Jt, target - J @ v)
     return v + Dinv_Jt @ lam, lam
@@ -317,9 +328,11 @@ def assess(machine: Any, boom_angle: float, stick_angle: float, boom_rate: float
            stick_rate: float, boom_acc: float, stick_acc: float, base_tilt: float = 0.0,
            slope: float = 0.0, payload_mass: float = 0.0, *,
            plant: ModelPlant | None = None) -> Assessment:
-    """Assess one joint-state sample (rad, rad/s, rad/s^2; kg). Pure: the same inputs give
-    the same answer. Pass a cached ``plant = make_plant(machine, slope)`` to save the model
-    construction on every call (its slope must match)."""
+    """Assess one joint-state sample (rad, rad/s, rad/s^2; kg).
+
+    Pure: the same inputs give the same answer. Pass a cached ``plant = make_plant(machine, slope)``
+    to save the model construction on every call (its slope must match).
+    """
     if plant is None or plant.machine is not machine or plant.slope != slope:
         plant = ModelPlant(machine, slope)
     m = measures_at(plant, base_tilt, boom_angle, stick_angle, boom_rate, stick_rate,

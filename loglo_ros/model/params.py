@@ -196,7 +196,7 @@ def machine_from_mapping(data: Any, src: Source | None = None) -> Machine:
         src.number(imp, "impact", "tilt_epsilon", positive=True, maximum=0.01),
     )
 
-    hydraulics = _hydraulics(top["hydraulics"], src)
+    hydraulics = _hydraulics(top["hydraulics"], src, limits)
     return Machine(name=name, gravity=gravity, geometry=Geometry(d3, a4, a5, edges),
                    base=links["base"], boom=links["boom"], stick=links["stick"],
                    limits=limits, payload=payload, impact=impact, hydraulics=hydraulics,
@@ -249,8 +249,13 @@ def _check_geometry(src: Source, d3: float, edges: Edges, base: Link) -> None:
                         f"(y3 {ycg:g} > {yf:g})")
 
 
-def _hydraulics(data: Any, src: Source) -> Any | None:
-    """Parse the ``hydraulics:`` mapping with hydraulics.py, when that module provides it."""
+def _hydraulics(data: Any, src: Source, limits: Limits) -> Any | None:
+    """Parse the ``hydraulics:`` mapping with hydraulics.py, when that module provides it.
+
+    Then each cylinder's stroke must cover its joint's range (``check_stroke_covers`` of
+    hydraulics.py, when present): the boom circuit over ``limits.boom_angle``, the stick over
+    ``limits.stick_angle``.
+    """
     mapping = src.mapping(data, "hydraulics")
     if not mapping:
         return None
@@ -261,4 +266,11 @@ def _hydraulics(data: Any, src: Source) -> Any | None:
     parse = getattr(hyd_mod, "hydraulics_from_mapping", None)
     if parse is None:
         return None
-    return parse(mapping, src, key="hydraulics")
+    params = parse(mapping, src, key="hydraulics")
+    check = getattr(hyd_mod, "check_stroke_covers", None)
+    if check is not None:
+        for name, (lo, hi) in (("boom", limits.boom_angle), ("stick", limits.stick_angle)):
+            circuit = getattr(params, name, None)
+            if circuit is not None:
+                check(circuit, lo, hi, src=src, key="hydraulics")
+    return params

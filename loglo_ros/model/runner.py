@@ -60,13 +60,18 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "boom_command": ("-", "boom spool command in [-1, 1]"),
     "stick_command": ("-", "stick spool command in [-1, 1]"),
     "payload_mass": ("kg", "payload at the stick tip"),
+    "base_tilt_acc": ("rad/s^2", "d base_tilt_rate / dt"),
+    "boom_acc": ("rad/s^2", "d boom_rate / dt"),
+    "stick_acc": ("rad/s^2", "d stick_rate / dt"),
 }
 
 
 @dataclass(frozen=True)
 class RunResult:
-    """A finished run: samples (one array per CSV column; ``phase`` as strings), events,
-    summary (as written to summary.json) and the scenario."""
+    """A finished run: samples (one array per CSV column.
+
+    ``phase`` as strings), events, summary (as written to summary.json) and the scenario.
+    """
 
     scenario: Scenario
     columns: dict[str, np.ndarray]
@@ -76,8 +81,10 @@ class RunResult:
 
 def build_simulator(scenario: Scenario, machine: Any | None = None, *,
                     tolerances: Tolerances | None = None) -> Simulator:
-    """A :class:`Simulator` set up with the scenario's initial state, schedules, payload
-    events and triggers. Initial angles outside the joint limits are a ConfigError."""
+    """A :class:`Simulator` set up with the scenario's initial state, schedules, triggers.
+
+    Payload events too. Initial angles outside the joint limits are a ConfigError.
+    """
     from .params import load_machine
 
     if machine is None:
@@ -155,9 +162,11 @@ def _progress(enabled: bool, total: float, name: str) -> Any | None:
 
 def summarize(scenario: Scenario, cols: dict[str, np.ndarray],
               events: Sequence[HybridEvent]) -> dict[str, Any]:
-    """The story of a run: when and over which edge it tipped, how far, when it was back at
-    rest, how it ended, how many impacts (and how many of them rocked the base over the
-    other edge)."""
+    """The story of a run.
+
+    When and over which edge it tipped, how far, when it was back at rest, how it ended, how many
+    impacts (and how many of them rocked the base over the other edge).
+    """
     tilt = cols["base_tilt"]
     t = cols["t"]
     onset = next((e for e in events if e.kind == "tip_onset"), None)

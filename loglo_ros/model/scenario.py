@@ -29,6 +29,7 @@ Layout (all keys documented in ``docs/model.md``)::
         commands: {stick: {interp: step, points: [[0.0, -1.0]]}}  # times after firing
         arm: {stick: {to_deg: -90.0, duration: 1.5}}
         payload_mass: 0.0
+        after: other_trigger            # optional: armed once that trigger has fired
 
 Angles are radians unless the key ends in ``_deg`` (then degrees, converted on load).
 """
@@ -87,7 +88,7 @@ class Schedule:
     def __post_init__(self) -> None:
         if len(self.times) != len(self.values) or not self.times:
             raise ValueError("Schedule needs as many times as values, at least one")
-        if any(b < a for a, b in zip(self.times, self.times[1:])):
+        if any(b < a for a, b in zip(self.times, self.times[1:], strict=False)):
             raise ValueError("Schedule times must not decrease")
         if self.interp not in INTERPS:
             raise ValueError(f"Schedule interp must be one of {INTERPS}, got {self.interp!r}")
@@ -147,9 +148,12 @@ class Schedule:
 
 @dataclass(frozen=True)
 class MoveTo:
-    """A joint move decided when a trigger fires: from the current angle and rate to
-    ``target`` (rad) at rest in ``duration`` (s), on a quintic (position, velocity and
-    acceleration continuous at the start when the start acceleration is given)."""
+    """A joint move decided when a trigger fires.
+
+    From the current angle and rate to ``target`` (rad) at rest in ``duration`` (s), on a quintic
+    (position, velocity and acceleration continuous at the start when the start acceleration is
+    given).
+    """
 
     target: float
     duration: float
@@ -167,9 +171,11 @@ class Quintic:
     coeffs: tuple[float, float, float, float, float, float]
 
     def breakpoints(self) -> tuple[float, ...]:
+        """Start and end of the move (s)."""
         return (self.t0, self.t0 + self.duration)
 
     def derivatives(self, t: float) -> tuple[float, float, float]:
+        """(angle rad, rate rad/s, acceleration rad/s^2) at ``t``."""
         c0, c1, c2, c3, c4, c5 = self.coeffs
         tau = min(max(t - self.t0, 0.0), self.duration)
         q = c0 + tau * (c1 + tau * (c2 + tau * (c3 + tau * (c4 + tau * c5))))
@@ -182,6 +188,7 @@ class Quintic:
         return q, v, a
 
     def value(self, t: float) -> float:
+        """Angle (rad) at ``t``."""
         return self.derivatives(t)[0]
 
 
@@ -218,6 +225,7 @@ class Trigger:
 
     ``commands``: new spool schedules per circuit, times relative to the firing time.
     ``arm``: joint moves per joint (kinematic mode). ``payload_mass``: new payload (kg).
+    ``after``: the name of a trigger that must have fired before this one is armed.
     """
 
     name: str
@@ -225,12 +233,14 @@ class Trigger:
     commands: Mapping[str, Schedule] = field(default_factory=dict)
     arm: Mapping[str, MoveTo] = field(default_factory=dict)
     payload_mass: float | None = None
+    after: str | None = None
 
     def margin(self, signals: Mapping[str, float]) -> float:
-        """min over conditions of their margins: > 0 exactly when the trigger holds."""
+        """Min over conditions of their margins: > 0 exactly when the trigger holds."""
         return min(c.margin(signals[c.signal]) for c in self.conditions)
 
     def signals(self) -> frozenset[str]:
+        """The signal names the conditions test."""
         return frozenset(c.signal for c in self.conditions)
 
 
@@ -444,7 +454,7 @@ def _triggers(data: Any, src: Source, hydraulics: bool) -> tuple[Trigger, ...]:
         k = f"triggers[{i}]"
         m = src.mapping(item, k)
         src.keys(m, k, required=("when",), optional=("name", "commands", "arm",
-                                                      "payload_mass"))
+                                                      "payload_mass", "after"))
         name = src.string(m, k, "name", default=f"trigger{i}")
         if name in names:
             raise src.error(f"{k}.name", f"duplicate trigger name {name!r}")
@@ -461,7 +471,14 @@ def _triggers(data: Any, src: Source, hydraulics: bool) -> tuple[Trigger, ...]:
             payload = src.number(m, k, "payload_mass", minimum=0.0, maximum=1.0e5)
         if not commands and not arm and payload is None:
             raise src.error(k, "a trigger must do something (commands, arm or payload_mass)")
-        out.append(Trigger(name, conditions, commands, arm, payload))
+        after = None
+        if "after" in m:
+            after = src.string(m, k, "after")
+            earlier = sorted(names - {name})
+            if after not in earlier:
+                raise src.error(f"{k}.after", f"must name an earlier trigger, got {after!r} "
+                                              f"(earlier: {', '.join(earlier) or 'none'})")
+        out.append(Trigger(name, conditions, commands, arm, payload, after))
     return tuple(out)
 
 
@@ -511,8 +528,10 @@ def _join(key: str, name: str) -> str:
 
 def check_in_limits(value: float, lo: float, hi: float, *, src_file: str | None,
                     key: str) -> None:
-    """Raise a :class:`ConfigError` when an initial joint angle is outside the machine's
-    joint limits (called by the runner, which knows the machine)."""
+    """Raise a :class:`ConfigError` when an initial joint angle is outside the joint limits.
+
+    Called by the runner, which knows the machine.
+    """
     if not (lo <= value <= hi):
         raise ConfigError(f"must be within the joint limits [{math.degrees(lo):g}, "
                           f"{math.degrees(hi):g}] deg, got {math.degrees(value):g} deg",

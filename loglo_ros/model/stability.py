@@ -36,6 +36,7 @@ __all__ = [
     "is_overturned",
     "moments",
     "pivot_acceleration",
+    "recovery_limit_angle",
     "select_phase",
     "static_moments",
     "tipping_angle",
@@ -205,3 +206,45 @@ def is_overturned(machine: Machine, q4: float, q5: float, payload_mass: float, e
     """True when the base turning on ``edge`` has passed its tipping angle."""
     limit = tipping_angle(machine, q4, q5, payload_mass, edge, slope=slope)
     return base_tilt > limit if check_edge(edge) == FRONT else base_tilt < limit
+
+
+def recovery_limit_angle(machine: Machine, payload_mass: float, edge: str, *,
+                         slope: float = 0.0, grid: int = 41) -> float:
+    """The largest tilt over ``edge`` (rad, signed as base_tilt) any arm pose can come back from.
+
+    The tipping angle of the current pose is not the point of no return: with the load at full
+    reach it is a fraction of a degree, yet curling the stick in recovers a 6 degree tip (case 1).
+    Statically no pose within the joint limits can bring the total centre of gravity back behind
+    the edge beyond this angle: the best (largest for the front edge, smallest for the rear) of
+    :func:`tipping_angle` over the joint ranges, found on a ``grid`` x ``grid`` sweep and refined
+    by a local pattern search. Compute once per payload and slope; it costs a few milliseconds.
+    """
+    check_edge(edge)
+    sign = 1.0 if edge == FRONT else -1.0
+    (b0, b1), (s0, s1) = machine.limits.boom_angle, machine.limits.stick_angle
+
+    def score(q4: float, q5: float) -> float:
+        return sign * tipping_angle(machine, q4, q5, payload_mass, edge, slope=slope)
+
+    best = (-math.inf, b0, s0)
+    for i in range(grid):
+        q4 = b0 + (b1 - b0) * i / (grid - 1)
+        for j in range(grid):
+            q5 = s0 + (s1 - s0) * j / (grid - 1)
+            val = score(q4, q5)
+            if val > best[0]:
+                best = (val, q4, q5)
+    val, q4, q5 = best
+    step4, step5 = (b1 - b0) / (grid - 1), (s1 - s0) / (grid - 1)
+    while step4 > 1e-7 or step5 > 1e-7:
+        moved = False
+        for d4, d5 in ((step4, 0.0), (-step4, 0.0), (0.0, step5), (0.0, -step5)):
+            n4 = min(max(q4 + d4, b0), b1)
+            n5 = min(max(q5 + d5, s0), s1)
+            cand = score(n4, n5)
+            if cand > val:
+                val, q4, q5, moved = cand, n4, n5, True
+        if not moved:
+            step4 *= 0.5
+            step5 *= 0.5
+    return sign * val

@@ -5,7 +5,8 @@ trigger conditions are evaluated by :meth:`loglo_ros.model.scenario.Trigger.marg
 same code the offline runner uses; this module only sequences them against live samples:
 
 - valve commands follow the scenario's schedules (circuits without one stay neutral);
-- a trigger fires once, at the first observed sample where all its conditions hold; its
+- a trigger fires once, at the first observed sample where all its conditions hold (and,
+  with ``after``, once the trigger it names has fired, at an earlier sample); its
   command schedules (times relative to firing) replace the circuit's schedule from then on,
   and its payload mass becomes the new payload;
 - payload events fire once each when their time has come.
@@ -92,7 +93,12 @@ class PlayerCore:
         values["t"] = t
         fired = []
         still = []
+        done = {n for _, n in self.fired_triggers}
         for tr in self._pending:
+            after = getattr(tr, "after", None)
+            if after is not None and after not in done:
+                still.append(tr)
+                continue
             need = tr.signals() - values.keys()
             if need:
                 self.missing |= need

@@ -129,21 +129,26 @@ class Pacer:
 
     Simulated time runs ``rtf`` times as fast as the wall clock from the moment
     :meth:`start` is called. Tick ``k`` is at simulated time ``k * dt`` (``dt`` = 1 /
-    publish rate, simulated seconds). :meth:`due` returns the newest tick whose time has
-    come, or None when the current tick was already served; ticks skipped because the
-    node fell behind are counted in :attr:`skipped`.
+    publish rate, simulated seconds). :meth:`due` returns the next tick when its wall time
+    has come, or None. Every tick is served, none is skipped: when the node falls more than
+    ``max_lag`` ticks behind (the model integrating slower than asked), simulated time
+    *slips* against the wall clock, as a simulator running below its target real-time
+    factor does; :attr:`slipped` counts the wall seconds lost (times ``rtf``: simulated s).
     """
 
-    def __init__(self, *, rate_hz: float, rtf: float) -> None:
+    def __init__(self, *, rate_hz: float, rtf: float, max_lag: int = 2) -> None:
         if not (math.isfinite(rate_hz) and rate_hz > 0.0):
             raise ValueError(f"publish_rate_hz must be > 0, got {rate_hz}")
         if not (math.isfinite(rtf) and rtf > 0.0):
             raise ValueError(f"real_time_factor must be > 0, got {rtf}")
         self.dt = 1.0 / rate_hz
         self.rtf = float(rtf)
+        self.max_lag = int(max_lag)
         self.wall0: float | None = None
+        self.wall_start: float | None = None
         self.k = -1
-        self.skipped = 0
+        self.slipped = 0.0
+        self.slips = 0
 
     @property
     def wall_period(self) -> float:
@@ -153,7 +158,14 @@ class Pacer:
     def start(self, wall_now: float) -> None:
         """Tick 0 is due at ``wall_now`` (monotonic seconds)."""
         self.wall0 = wall_now
+        self.wall_start = wall_now
         self.k = -1
+
+    def sim_time(self, wall_now: float) -> float:
+        """Simulated time (s) at ``wall_now``, between ticks too."""
+        if self.wall0 is None:
+            return 0.0
+        return (wall_now - self.wall0) * self.rtf
 
     def due(self, wall_now: float) -> int | None:
         """The tick to serve now, or None."""
@@ -162,10 +174,22 @@ class Pacer:
         k = int(math.floor((wall_now - self.wall0) * self.rtf / self.dt + 1e-9))
         if k <= self.k:
             return None
-        if k > self.k + 1:
-            self.skipped += k - self.k - 1
+        if k > self.k + 1 + self.max_lag:
+            # behind: serve the next tick now and let simulated time slip
+            nxt = self.k + 1
+            shift = (k - nxt) * self.wall_period
+            self.wall0 += shift
+            self.slipped += shift * self.rtf
+            self.slips += 1
+            k = nxt
         self.k = k
         return k
+
+    def achieved_rtf(self, wall_now: float) -> float:
+        """Simulated seconds per wall second since the start (0 before)."""
+        if self.wall_start is None or wall_now <= self.wall_start or self.k < 0:
+            return 0.0
+        return self.k * self.dt / (wall_now - self.wall_start)
 
 
 def quaternion_about_y(angle: float) -> tuple[float, float, float, float]:

@@ -59,16 +59,18 @@ rosgraph_msgs = ros.rosgraph_msgs
 diagnostic_msgs = ros.diagnostic_msgs
 builtin_interfaces = ros.builtin_interfaces
 
-#: SimState fields that must be finite before a state is published.
+#: SimState fields that must be finite before a state is published (the pressures only
+#: with hydraulics: without them the Simulator reports NaN pressures and none are published).
 _FINITE_FIELDS = ("base_tilt", "boom_angle", "stick_angle", "base_tilt_rate", "boom_rate",
-                  "stick_rate", "boom_torque", "stick_torque", "boom_p_in", "boom_p_out",
-                  "stick_p_in", "stick_p_out")
+                  "stick_rate", "boom_torque", "stick_torque")
+_PRESSURE_FIELDS = ("boom_p_in", "boom_p_out", "stick_p_in", "stick_p_out")
 _INVALID_PHASES = (Phase.BOTH_LIFT, Phase.OVERTURNED)
 
 
-def state_is_finite(st: SimState) -> bool:
-    """True when every published field of ``st`` is a finite number."""
-    return all(math.isfinite(float(getattr(st, f))) for f in _FINITE_FIELDS)
+def state_is_finite(st: SimState, *, hydraulics: bool) -> bool:
+    """True when every field of ``st`` that is published is a finite number."""
+    fields = _FINITE_FIELDS + (_PRESSURE_FIELDS if hydraulics else ())
+    return all(math.isfinite(float(getattr(st, f))) for f in fields)
 
 
 class SimNode(ros.Node):
@@ -188,9 +190,9 @@ class SimNode(ros.Node):
     # -- time -----------------------------------------------------------------------------
     def now_sim(self) -> float:
         """Simulated time now (s), between ticks too."""
-        if not self._started or self.pacer.wall0 is None:
+        if not self._started:
             return self.t_node
-        return (time.monotonic() - self.pacer.wall0) * self.rtf
+        return self.pacer.sim_time(time.monotonic())
 
     def _stamp(self, t: float) -> Any:
         sec, nsec = time_msg_parts(t if self.publish_clock else self.t_epoch + t)
@@ -233,7 +235,12 @@ class SimNode(ros.Node):
 
     def _on_reset(self, _msg: Any) -> None:
         t0 = self.t_node
-        self._sim = self._new_simulator(t0)
+        try:
+            sim = self._new_simulator(t0)
+        except (ValueError, LogloError) as exc:
+            self._enter_fault(f"reset failed: {exc}")
+            return
+        self._sim = sim
         self.last_valid = self._sim.state
         for ch in self.channels.values():
             ch.reset_watchdog()
@@ -253,9 +260,15 @@ class SimNode(ros.Node):
             if self.pub_clock is not None:
                 self._publish_clock(self.t_node)
             return
+        slips = self.pacer.slips
         k = self.pacer.due(wall)
         if k is None:
             return
+        if self.pacer.slips > slips:
+            self.get_logger().warn(
+                f"the model integrates slower than real_time_factor {self.rtf:g} asks: "
+                f"simulated time slipped {self.pacer.slipped:.2f} s so far (achieved "
+                f"{self.pacer.achieved_rtf(wall):.2f})", throttle_duration_sec=5.0)
         t = k * self.pacer.dt
         self.t_node = t
         self.ticks += 1
@@ -279,7 +292,7 @@ class SimNode(ros.Node):
             self._enter_fault(f"integrator failed at t = {t:.3f} s: "
                               f"{type(exc).__name__}: {exc}")
             return
-        if not state_is_finite(st):
+        if not state_is_finite(st, hydraulics=self.use_hydraulics):
             self._enter_fault(f"non-finite state at t = {t:.3f} s; last valid state kept")
             return
         self.last_valid = st
@@ -396,7 +409,8 @@ class SimNode(ros.Node):
         stat.add("base_tilt", st.base_tilt)
         stat.add("real_time_factor", self.rtf)
         stat.add("ticks", self.ticks)
-        stat.add("ticks_skipped", self.pacer.skipped)
+        stat.add("sim_time_slipped", self.pacer.slipped)
+        stat.add("real_time_factor_achieved", self.pacer.achieved_rtf(time.monotonic()))
         for c, ch in self.channels.items():
             stat.add(f"{c}_command", ch.effective(t))
             stat.add(f"{c}_command_timed_out", ch.timed_out(t))

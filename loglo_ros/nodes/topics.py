@@ -112,9 +112,10 @@ RSP = "robot_state_publisher"
 RVIZ = "rviz2"
 
 TOPICS: tuple[Topic, ...] = (
-    Topic(JOINT_STATES, "sensor_msgs/msg/JointState", QosKind.SENSOR, (SIM,), (MONITOR, RSP),
+    Topic(JOINT_STATES, "sensor_msgs/msg/JointState", QosKind.SENSOR, (SIM,),
+          (MONITOR, PLAYER, RSP),
           "positions (rad), velocities (rad/s) and efforts (N m) of base_tilt, boom, stick"),
-    Topic(BASE_TILT, "std_msgs/msg/Float64", QosKind.SENSOR, (SIM,), (MONITOR,),
+    Topic(BASE_TILT, "std_msgs/msg/Float64", QosKind.SENSOR, (SIM,), (MONITOR, PLAYER),
           "base rotation relative to the ground (rad), > 0 tipping forward over the front edge"),
     Topic(IMU, "sensor_msgs/msg/Imu", QosKind.SENSOR, (SIM,), (MONITOR,),
           "base_link orientation, angular velocity (rad/s), specific force (m/s^2)"),
@@ -152,8 +153,8 @@ TOPICS: tuple[Topic, ...] = (
           "stable, warning, tipping_front, tipping_rear, overturned or stale"),
     Topic(MARKERS, "visualization_msgs/msg/MarkerArray", QosKind.COMMAND, (MONITOR,), (RVIZ,),
           "centre of gravity, net force, support edges for RViz"),
-    Topic(DIAGNOSTICS, "diagnostic_msgs/msg/DiagnosticArray", QosKind.COMMAND, (MONITOR,), (),
-          "monitor health: input rates, staleness, margins"),
+    Topic(DIAGNOSTICS, "diagnostic_msgs/msg/DiagnosticArray", QosKind.COMMAND,
+          (SIM, MONITOR), (), "health: input rates, staleness, rejected inputs, margins"),
 )
 
 #: Depth of each profile (keep last).

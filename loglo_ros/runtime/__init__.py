@@ -85,10 +85,12 @@ def try_shutdown(*, context: Context | None = None,
 
 
 def ok(*, context: Context | None = None) -> bool:
+    """rclpy.ok: True between ``init`` and ``shutdown``."""
     return (context or get_default_context()).ok()
 
 
 def create_node(node_name: str, **kwargs: Any) -> Node:
+    """rclpy.create_node."""
     return Node(node_name, **kwargs)
 
 
@@ -116,6 +118,7 @@ def spin_once(node: Node, *, executor: SingleThreadedExecutor | None = None,
 
 def spin_until_future_complete(node: Node, future: Any, executor: SingleThreadedExecutor | None
                                = None, timeout_sec: float | None = None) -> None:
+    """rclpy.spin_until_future_complete (for any object with ``done()``)."""
     executor = executor or get_global_executor(node.context)
     try:
         executor.add_node(node)

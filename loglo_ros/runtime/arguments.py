@@ -3,7 +3,8 @@
 Supported inside ``--ros-args ... [--]``: ``-r/--remap [node:]from:=to`` (topics, ``__ns``,
 ``__node``), ``-p/--param [node:]name:=value`` (value parsed as YAML, as rcl does),
 ``--params-file FILE``, ``--log-level [name:=]LEVEL``, and the accepted-but-ignored
-``-e/--enclave X``, ``--log-config-file X``, ``--(enable|disable)-(rosout|stdout|external-lib)-logs``.
+``-e/--enclave X``, ``--log-config-file X`` and
+``--(enable|disable)-(rosout|stdout|external-lib)-logs``.
 Anything else inside ``--ros-args`` is an error naming the argument.
 
 A parameters file maps node names to ``ros__parameters`` dictionaries; a key path above
@@ -86,6 +87,7 @@ def remove_ros_args(args: Sequence[str]) -> list[str]:
 
 
 def parse_log_level(text: str) -> tuple[str, int]:
+    """``[name:=]level`` -> (logger name, '' for the default; severity)."""
     name, _, level = text.rpartition(":=")
     key = level.strip().lower()
     if key not in _LEVELS:
@@ -153,7 +155,7 @@ def parse_ros_args(args: Sequence[str] | None) -> RosArguments:
 
 
 def _name_matches(pattern: str, fqn: str) -> bool:
-    """rcl's node-name wildcards: '*' one token, '**' zero or more tokens."""
+    """Match rcl's node-name wildcards: '*' one token, '**' zero or more tokens."""
     if not pattern.startswith("/"):
         pattern = "/" + pattern
     if pattern == "/**":

@@ -50,7 +50,7 @@ def delete_entity(entity: Any) -> None:
 
 
 def _sigint_handler(signum: int, frame: Any) -> None:
-    """rclpy's SIGINT behaviour: shut the contexts down, then raise KeyboardInterrupt."""
+    """Do what rclpy does on SIGINT: shut the contexts down, then raise KeyboardInterrupt."""
     for ctx in list(_live_contexts):
         ctx._mark_shutdown()
     prev = _previous_sigint
@@ -294,4 +294,5 @@ _default_context = Context()
 
 
 def get_default_context() -> Context:
+    """The context ``init()`` uses when none is given (rclpy has one per process too)."""
     return _default_context

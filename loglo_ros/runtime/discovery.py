@@ -2,16 +2,17 @@
 
 ``ROS_DOMAIN_ID`` (default 0) picks the DDS domain. ``ROS_AUTOMATIC_DISCOVERY_RANGE``:
 
-- ``LOCALHOST`` (the embedded default, also ``SYSTEM_DEFAULT`` and unset): the loopback
-  interface only, no multicast, unicast discovery to ``localhost`` over the participant
-  indices 0..MaxAutoParticipantIndex (``ParticipantIndex auto``), which is how
-  rmw_cyclonedds restricts discovery to the host. Works where ``lo`` has no multicast.
-- ``SUBNET``: Cyclone's defaults (multicast on the default interface); explicit opt-in.
-- ``OFF``: loopback, no multicast, no peers, ``ParticipantIndex none``: nothing outside the
-  process discovers it or is discovered.
+- ``LOCALHOST`` (the embedded default when unset): the loopback interface only, no
+  multicast, unicast discovery to ``localhost`` over the participant indices
+  0..MaxAutoParticipantIndex (``ParticipantIndex auto``), as rmw_cyclonedds (Jazzy) does
+  for LOCALHOST, plus the loopback interface so it works where ``lo`` has no multicast.
+- ``SUBNET``: Cyclone's defaults (multicast on the default interface) plus static peers;
+  explicit opt-in. ``SYSTEM_DEFAULT``: Cyclone's configuration untouched (as rmw).
+- ``OFF``: no multicast, ``ParticipantIndex none`` and a per-process domain ``Tag`` (as
+  rmw_cyclonedds): no other process discovers it or is discovered; static peers ignored.
 
-``ROS_STATIC_PEERS`` (``;``/``,`` separated) adds unicast peers; ``ROS_LOCALHOST_ONLY=1``
-(deprecated) means LOCALHOST. ``CYCLONEDDS_URI``, when set, is appended after our fragment,
+``ROS_STATIC_PEERS`` (``;``/``,`` separated) adds unicast peers (LOCALHOST, SUBNET);
+``ROS_LOCALHOST_ONLY=1`` (deprecated) means LOCALHOST. ``CYCLONEDDS_URI``, when set, is appended after our fragment,
 so a user file can refine it (as rmw_cyclonedds does).
 """
 
@@ -35,6 +36,7 @@ class DiscoveryRange(enum.Enum):
     OFF = "OFF"
     LOCALHOST = "LOCALHOST"
     SUBNET = "SUBNET"
+    SYSTEM_DEFAULT = "SYSTEM_DEFAULT"
 
 
 @dataclass(frozen=True)
@@ -62,7 +64,7 @@ def settings_from_env(env: Mapping[str, str] | None = None) -> DiscoverySettings
     else:
         domain_id = 0
     raw_range = env.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "").strip().upper()
-    if raw_range in ("", "SYSTEM_DEFAULT"):
+    if not raw_range:
         rng = DiscoveryRange.LOCALHOST
     else:
         try:
@@ -71,10 +73,14 @@ def settings_from_env(env: Mapping[str, str] | None = None) -> DiscoverySettings
             raise RosArgumentError(
                 f"ROS_AUTOMATIC_DISCOVERY_RANGE={raw_range!r}: expected one of "
                 "OFF, LOCALHOST, SUBNET, SYSTEM_DEFAULT") from None
+    if rng in (DiscoveryRange.OFF, DiscoveryRange.SYSTEM_DEFAULT):
+        peers_allowed = False
+    else:
+        peers_allowed = True
     if env.get("ROS_LOCALHOST_ONLY", "").strip() == "1" and not raw_range:
         rng = DiscoveryRange.LOCALHOST
     peers = tuple(p.strip() for p in env.get("ROS_STATIC_PEERS", "").replace(",", ";").split(";")
-                  if p.strip())
+                  if p.strip()) if peers_allowed else ()
     return DiscoverySettings(domain_id, rng, peers, env.get("CYCLONEDDS_URI", "").strip())
 
 
@@ -92,7 +98,8 @@ def cyclone_config(settings: DiscoverySettings) -> str | None:
         body = (
             "<General><Interfaces><NetworkInterface address=\"127.0.0.1\" multicast=\"false\"/>"
             "</Interfaces><AllowMulticast>false</AllowMulticast></General>"
-            "<Discovery><ParticipantIndex>none</ParticipantIndex></Discovery>")
+            "<Discovery><ParticipantIndex>none</ParticipantIndex>"
+            f"<Tag>ros_discovery_off_{os.getpid()}</Tag></Discovery>")
     elif peers:
         body = ("<Discovery><ParticipantIndex>auto</ParticipantIndex>"
                 f"<MaxAutoParticipantIndex>{MAX_AUTO_PARTICIPANT_INDEX}</MaxAutoParticipantIndex>"

@@ -117,14 +117,25 @@ class SingleThreadedExecutor:
                     self._ready.append((node, _sub_job(sub, msg)))
 
     def _wait(self, timeout_ns: int | None) -> None:
+        try:
+            self._wait_inner(timeout_ns)
+        except ExternalShutdownException:
+            raise
+        except Exception as exc:
+            # entities vanish under us when another thread shuts the context down
+            if not self._context.ok() or self._is_shutdown:
+                raise ExternalShutdownException() from exc
+            raise
+
+    def _wait_inner(self, timeout_ns: int | None) -> None:
         versions = {id(n): n.entities_version for n in self._nodes}
         if versions != self._versions:
             self._sync_conditions()
             self._versions = versions
         deadline = None if timeout_ns is None else time.monotonic_ns() + max(0, timeout_ns)
         while True:
-            self._wake_guard.take()
             self._check_ok()
+            self._wake_guard.take()
             self._collect()
             if self._has_ready():
                 return
@@ -139,11 +150,7 @@ class SingleThreadedExecutor:
                     due = timer.time_until_next_call()
                     if due is not None:
                         slice_ns = min(slice_ns, max(0, due))
-            try:
-                self._waitset.wait(int(slice_ns))
-            except Exception:
-                self._check_ok()
-                raise
+            self._waitset.wait(int(slice_ns))
             current = {id(n): n.entities_version for n in self._nodes}
             if current != self._versions:
                 self._sync_conditions()

@@ -21,7 +21,8 @@ import dataclasses
 import functools
 import threading
 import types as pytypes
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 from cyclonedds.idl import IdlStruct
 from cyclonedds.idl import types as t
@@ -188,22 +189,21 @@ def _field_spec(owner: str, field: str, node: tuple) -> tuple[Any, Callable[[], 
     raise MessageTypeError(f"{owner}.{field}: unsupported field kind {kind}")
 
 
-class RosMessage:
-    """Behaviour shared by the generated classes: rclpy's repr and introspection helpers."""
+def _ros_repr(self: Any) -> str:
+    """Format as rclpy's repr: ``pkg.msg.Type(field=value, ...)``."""
+    args = ", ".join(f"{f}={getattr(self, f)!r}" for f in self._fields_and_field_types)
+    return f"{type(self).__module__}.{type(self).__name__}({args})"
 
-    __ros_typename__: str = ""
-    _fields_and_field_types: dict[str, str] = {}
-    _hidden_fields: tuple[str, ...] = ()
 
-    def __repr__(self) -> str:
-        args = ", ".join(
-            f"{f}={getattr(self, f)!r}" for f in self._fields_and_field_types)
-        return f"{type(self).__module__}.{type(self).__name__}({args})"
+def _get_fields_and_field_types(cls: type) -> dict[str, str]:
+    """Field name -> rosidl type description, as rclpy's generated classes."""
+    return dict(cls._fields_and_field_types)
 
-    @classmethod
-    def get_fields_and_field_types(cls) -> dict[str, str]:
-        """Field name -> rosidl type description, as rclpy's generated classes."""
-        return dict(cls._fields_and_field_types)
+
+def is_message_class(obj: object) -> bool:
+    """True for a class generated here."""
+    return isinstance(obj, type) and bool(getattr(obj, "__ros_typename__", "")) and hasattr(
+        obj, "__idl__")
 
 
 def _build(typename: str) -> type:
@@ -230,7 +230,7 @@ def _build(typename: str) -> type:
             hidden.append(fname)  # rosidl's filler for empty messages; not a field in rclpy
         else:
             described[fname] = _describe(node)
-    bases = (RosMessage, IdlStruct)
+    bases = (IdlStruct,)
     namespace = IdlMeta.__prepare__(name, bases, typename=dds_type_name(typename))
     namespace["__annotations__"].update(annotations)
     for fname, default in defaults.items():
@@ -240,6 +240,8 @@ def _build(typename: str) -> type:
     namespace["__ros_typename__"] = typename
     namespace["_fields_and_field_types"] = described
     namespace["_hidden_fields"] = tuple(hidden)
+    namespace["__repr__"] = _ros_repr
+    namespace["get_fields_and_field_types"] = classmethod(_get_fields_and_field_types)
     namespace["__idl_annotations__"]["extensibility"] = "final"
     cls = IdlMeta(name, bases, namespace)
     cls = dataclasses.dataclass(repr=False, eq=True)(cls)

@@ -38,6 +38,7 @@ def normalise_namespace(namespace: str | None) -> str:
 
 
 def fully_qualified_node_name(namespace: str, name: str) -> str:
+    """``/ns/name`` (``/name`` in the root namespace)."""
     return f"/{name}" if namespace == "/" else f"{namespace}/{name}"
 
 

@@ -16,7 +16,7 @@ from loglo_ros.runtime.context import Context, get_default_context
 from loglo_ros.runtime.entities import Publisher, Subscription, Timer
 from loglo_ros.runtime.errors import MessageTypeError, RosArgumentError
 from loglo_ros.runtime.logging import RcutilsLogger
-from loglo_ros.runtime.messages import get_message, ros_typename, typestore
+from loglo_ros.runtime.messages import get_message, typestore
 from loglo_ros.runtime.parameters import (
     Parameter,
     ParameterDescriptor,

@@ -129,7 +129,7 @@ class QoSProfile:
 
 
 def as_profile(qos: QoSProfile | int) -> QoSProfile:
-    """rclpy accepts a depth (int) wherever a profile is asked for."""
+    """Accept a depth (int) wherever a profile is asked for, as rclpy does."""
     if isinstance(qos, QoSProfile):
         return qos
     if isinstance(qos, bool) or not isinstance(qos, int):

@@ -46,26 +46,30 @@ links:
 #   case 2 picks the load "low and far out", boom down to about -0.5 rad. So -0.6 .. 1.25 rad
 #   (-34 .. 72 deg).
 # stick_angle (q5, relative to the boom, folded under < 0): case 1 starts tucked at -130 deg
-#   (-2.27 rad) and goes out to 0 (full reach). So -2.6 .. 0.2 rad (-149 .. 11 deg).
+#   (-2.27 rad) and goes out to 0 (full reach). A geometric range of about -2.6 .. 0.2 rad
+#   would do for the links, but the stick cylinder of the hydraulics section below (1.5 m
+#   stroke, NOTES.md) covers only -2.3 .. 0.1 rad (-132 .. 5.7 deg) with a useful moment
+#   arm, and its end stops are the real limits. So -2.3 .. 0.1 rad: still admits case 1.
+#   The loader checks that each cylinder's stroke covers its joint's range.
 limits:
   boom_angle: [-0.6, 1.25]
-  stick_angle: [-2.6, 0.2]
+  stick_angle: [-2.3, 0.1]
 
 # Payload: a point mass at the stick tip (origin of frame 5), changes at run time.
 payload:
   # Case study 1 of the paper carries 5000 kg; used when nothing else is given.
   default_mass: 5000.0
   # Assumption: 8000 kg, above the paper's heaviest load (5000 kg) with margin; a roughly
-  # 20 t machine cannot hold much more than this anywhere but close in (NOTES.md reading B:
-  # 5000 kg already tips it at full horizontal reach).
+  # 20 t machine cannot hold much more than this anywhere but close in (reading B: 5000 kg
+  # is at the static tipping limit at full horizontal reach, 7 m, where the limit is 5019 kg).
   max_mass: 8000.0
 
 # Base-ground impact (section 3.2, algorithm step 5).
 impact:
   # Assumption: after the plastic impact of the free edge, a base rate below 0.01 rad/s
   # (0.57 deg/s) counts as "negligible" (step 5): the machine then rests on both edges.
-  # Small enough not to hide a real rock (the case studies rock at ~0.1-0.5 rad/s), large
-  # enough to stop numerical chatter of tiny bounces.
+  # Small enough not to hide a real rock (in case 1 the base lands at 0.2-0.3 rad/s, rigid
+  # bodies), large enough to stop numerical chatter of tiny bounces.
   rest_rate_tolerance: 0.01
   # Assumption: epsilon of step 4 (rad): the impact is declared when |base tilt| returns
   # below it. 1e-6 rad is far below anything that changes the dynamics.
@@ -100,15 +104,23 @@ hydraulics:
   # 0 -> -90 deg in 2.5 s with no load. With the load outward the stick load overruns
   # (gravity helps the curl): the rod side is then filled by the pump plus the
   # anti-cavitation make-up valve and the speed is set by meter-out through the head -> tank
-  # edge (a_o_max), faster than the pump alone; test_stick_curls_in_loaded_fast_enough
-  # checks 0 -> -90 deg with 5000 kg at full reach averages >= 0.6 rad/s. No regeneration
-  # and no flow combining are modelled.
+  # edge (stick a_o_max below), faster than the pump alone: with 5000 kg at full reach (boom
+  # level) the stick curls 0 -> -90 deg in about 1.45 s (1.1 rad/s on average), checked
+  # >= 0.6 rad/s by test_stick_curls_in_loaded_fast_enough_for_the_case1_recovery.
+  # No regeneration, no flow combining and no counterbalance valve.
   Q_pump: 3.333e-3
   # Orifice coefficient Cd sqrt(2 / rho) = 0.6 sqrt(2 / 870) (NOTES.md), m^1.5 kg^-0.5.
   orifice_coefficient: 0.028768
-  # Numerical: laminar band of the regularised square root, 0.05 MPa. Well below every
-  # working pressure drop (the neutral bypass drop is 0.08 MPa); keeps the RHS Lipschitz.
+  # Numerical: laminar band of the regularised square root, 0.05 MPa, below the working
+  # drops (neutral bypass about 0.1 MPa, full metering edges 0.2 MPa and up); it keeps the
+  # right-hand side Lipschitz (bounded slope dp_laminar^-1/2) near zero drop.
   dp_laminar: 5.0e+4
+  # Cavitation floor: -0.1 MPa gauge, about absolute zero (the vapour pressure of mineral oil
+  # is far below 1 kPa). An emptying chamber's bulk modulus fades over a 20 kPa band above it,
+  # so pressures cannot fall below P_vapour; above P_tank (0.35 MPa over the floor) the fade
+  # is below 1e-7 (assumption; the usual air-release model reduced to one smooth factor).
+  P_vapour: -1.0e+5
+  cavitation_band: 2.0e+4
   boom:
     cylinder:
       # NOTES.md: 2 x bore 125 mm, rod 85 mm. A_i = 245 cm^2, A_o = 132 cm^2 (totals).
@@ -127,8 +139,11 @@ hydraulics:
       # [0, stroke] over the whole range [-0.6, 1.25] rad with a retracted length of
       # stroke + 0.35 m, the gland and piston length of a real cylinder): moment arm
       # 0.69 m at q4 = -0.6, 0.83 m at 0, 0.57 m at 0.87 (50 deg), 0.37 m at 1.25 rad;
-      # X = 5 mm at q4 = -0.6 and 1.291 m at 1.25 rad. Holding 5000 kg at full horizontal
-      # reach (about 450 kN m with the arm's own weight) needs about 22 MPa at q4 = 0.
+      # X = 5 mm at q4 = -0.6 and 1.291 m at 1.25 rad; the end stops engage at q4 = -0.607
+      # and 1.274 rad, just outside limits.boom_angle. Holding 5000 kg at full horizontal
+      # reach (q4 = q5 = 0: 426 kN m with the boom and stick weights, Table II) needs 21 MPa;
+      # lifting it there needs the spool beyond about 0.95 (the bypass must close to build
+      # 21 MPa): open-centre behaviour.
       a: 0.83
       b: 2.23
       phi: 1.2607
@@ -139,11 +154,15 @@ hydraulics:
       stop_stiffness: 2.0e+8
       stop_damping: 1.0e+9
     valve:
-      # Assumption: metering edges open linearly from the overlap to 2.5 cm^2 at full
-      # command (NOTES.md: 1.5-3 cm^2); the same area supply -> port (a_i) and port -> tank
-      # (a_o). 200 L/min through 2.5 cm^2 drops 0.21 MPa.
+      # Assumption: metering edges open linearly from the overlap to their full area at full
+      # command. Supply -> port a_i = 2.5 cm^2 (NOTES.md: 1.5-3 cm^2; 200 L/min drops
+      # 0.21 MPa). Port -> tank a_o = 0.6 cm^2: the overrunning-load metering assumption. The
+      # boom load always overruns when lowering, and with the return edge as large as the
+      # inlet the loaded boom fell at 1.4 rad/s (head side emptied, rod side cavitating);
+      # 0.6 cm^2 meters it to about 0.4 rad/s with 5000 kg at 7 m (0.32 m/s of cylinder, the
+      # rod side filled by the pump) and costs 1.1 MPa of back pressure when lifting.
       a_i_max: 2.5e-4
-      a_o_max: 2.5e-4
+      a_o_max: 0.6e-4
       # Assumption: open-centre bypass 4 cm^2 at neutral (NOTES.md: 3-5 cm^2), falling
       # linearly to zero at full stroke; the neutral pump pressure is then about 0.35 MPa.
       a_e_neutral: 4.0e-4
@@ -169,10 +188,11 @@ hydraulics:
       # end stop engages before the moment arm changes sign). One cylinder on a pin triangle
       # cannot sweep the 2.8 rad of the joint limits [-2.6, 0.2] with a useful arm at full
       # reach (at q5 = 0 the arm would be 0.25 m or less and 5000 kg could not be held below
-      # the relief), so the stroke covers q5 in [-2.3, 0.1] rad (-132 .. 5.7 deg), which still
-      # admits case 1 (-130 .. 0 deg); outside it the end stops act as the joint limits.
+      # the relief), so the stroke covers q5 in [-2.3, 0.19] rad (-132 .. 11 deg), which still
+      # admits case 1 (-130 .. 0 deg): the end stops engage at q5 = -2.317 and 0.193 rad and
+      # act as the joint limits (the lower one is above the -2.6 rad of limits.stick_angle).
       # Moment arm 0.31 m at -2.3, 0.34 m at -2.27, 0.76 m at -1.57, 0.75 m at -1.0,
-      # 0.58 m at -0.5, 0.33 m at 0, 0.27 m at 0.1 rad; X = 5 mm at -2.3, 1.477 m at 0.1.
+      # 0.58 m at -0.5, 0.33 m at 0, 0.22 m at 0.19 rad.
       # Holding 5000 kg at full reach (94 kN m at q5 = 0, boom level) needs about 19 MPa.
       a: 0.79
       b: 2.65
@@ -182,9 +202,12 @@ hydraulics:
       stop_stiffness: 2.0e+8
       stop_damping: 1.0e+9
     valve:
-      # Assumptions as for the boom valve.
+      # Assumptions as for the boom valve, except the return edge a_o = 2.0 cm^2: the stick
+      # recovery (curl in under an overrunning load) is meter-out limited, and 2.0 cm^2 curls
+      # the loaded stick at about 1.1 rad/s on average (NOTES.md: 0.6-1 rad/s needed), while
+      # still metering the stick thrown outward by gravity without cavitating the head side.
       a_i_max: 2.5e-4
-      a_o_max: 2.5e-4
+      a_o_max: 2.0e-4
       a_e_neutral: 4.0e-4
       overlap: 0.25
       tau_spool: 0.05

@@ -1,0 +1,36 @@
+# Case study 2 of Abo-Shanab & Sepehri (section 5, Fig. 10): on a -20 degree slope, facing
+# downhill, the machine picks up a 4000 kg load low and far out and lifts it; lifting tips
+# the base over the front edge; after the base has turned about 15 degrees the load is
+# dropped and the machine regains stability.
+#
+# The paper prints no valve commands; these are assumptions (NOTES.md: lifting the load from
+# low and far out tips the base; dropping it at 15 degrees, the base is back at rest about
+# 1.5 s later; without the drop it overturns).
+name: paper_case2_slope
+description: "4000 kg on a -20 deg slope facing downhill: lift, tip forward, drop, recover"
+machine: default
+duration: 20.0
+slope_deg: -20.0             # section 5: "-20 degrees slope", facing downhill
+hydraulics: true
+initial:
+  boom_angle_deg: -30.0      # assumption: the grapple low and far out, on the load
+  stick_angle_deg: -40.0
+  # Section 5: "picks up a 4000 kg load". Assumption: the grapple already holds it at
+  # t = 0 (the chambers start at the pressures that hold it); a load gripped in one instant
+  # at run time would set the undamped arm bouncing on its oil columns.
+  payload_mass: 4000.0
+commands:
+  # Assumption: the operator lifts with the boom, the lever pushed to full over 2 s from
+  # t = 1 s (a gentle start, no jolt); the stick
+  # is held.
+  boom:
+    interp: linear
+    points: [[0.0, 0.0], [1.0, 0.0], [3.0, 1.0]]
+triggers:
+  # Section 5: "After the base rotates about 15 degrees over the front edge, the load is
+  # dropped"; the operator lets go of the boom lever at the same time.
+  - name: drop_at_15deg
+    when: {base_tilt_deg: {above: 15.0}}
+    payload_mass: 0.0
+    commands:
+      boom: {interp: linear, points: [[0.0, 1.0], [0.2, 0.0]]}

@@ -1,0 +1,145 @@
+"""Test harness for the runtime tests: peer processes, unique domain ids, waiting with deadlines.
+
+Nothing here sleeps to synchronise: every wait polls a condition until a deadline and fails
+with a message naming what did not happen.
+"""
+
+import contextlib
+import itertools
+import json
+import os
+import queue
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+PEERS = Path(__file__).resolve().parent
+REPO = PEERS.parent.parent
+
+# Domain ids 100..229 are used by these tests; the start depends on the pid so parallel
+# test sessions (other helpers on this machine) start at different ids, and ids are then
+# handed out in sequence. Topic names also carry the pid.
+_counter = itertools.count()
+
+
+def unique_domain() -> int:
+    return 100 + (os.getpid() * 7 + next(_counter) * 13) % 130
+
+
+def unique_topic(stem: str) -> str:
+    return f"{stem}_{os.getpid()}_{next(_counter)}"
+
+
+def wait_until(predicate: Callable[[], bool], timeout: float, what: str,
+               step: Callable[[], None] | None = None) -> None:
+    """Poll ``predicate`` (running ``step`` between polls) until true or fail naming ``what``."""
+    end = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > end:
+            raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+        if step is not None:
+            step()
+        else:
+            time.sleep(0.005)  # polling interval of a deadline wait, not synchronisation
+
+
+class Peer:
+    """A peer process speaking JSON lines on stdout; it exits when its stdin closes."""
+
+    def __init__(self, script: str, *args: str, domain: int,
+                 env: dict[str, str] | None = None) -> None:
+        full_env = dict(os.environ)
+        full_env["ROS_DOMAIN_ID"] = str(domain)
+        full_env.pop("ROS_AUTOMATIC_DISCOVERY_RANGE", None)
+        full_env["PYTHONPATH"] = str(REPO) + os.pathsep + full_env.get("PYTHONPATH", "")
+        full_env.update(env or {})
+        self.argv = [sys.executable, str(PEERS / script), *args]
+        self.proc = subprocess.Popen(
+            self.argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+            text=True, env=full_env, cwd=str(REPO))
+        self.events: queue.Queue[dict] = queue.Queue()
+        self._stderr: list[str] = []
+        threading.Thread(target=self._read_stdout, daemon=True).start()
+        threading.Thread(target=self._read_stderr, daemon=True).start()
+
+    def _read_stdout(self) -> None:
+        assert self.proc.stdout is not None
+        for line in self.proc.stdout:
+            line = line.strip()
+            if line.startswith("{"):
+                self.events.put(json.loads(line))
+
+    def _read_stderr(self) -> None:
+        assert self.proc.stderr is not None
+        for line in self.proc.stderr:
+            self._stderr.append(line)
+
+    def stderr(self) -> str:
+        return "".join(self._stderr)
+
+    def expect(self, event: str, timeout: float = 15.0) -> dict:
+        """The next event named ``event`` (others before it are dropped)."""
+        end = time.monotonic() + timeout
+        while True:
+            remaining = end - time.monotonic()
+            if remaining <= 0:
+                raise AssertionError(
+                    f"peer {self.argv[2:]} sent no {event!r} within {timeout} s; "
+                    f"exit={self.proc.poll()} stderr:\n{self.stderr()[-2000:]}")
+            try:
+                ev = self.events.get(timeout=min(remaining, 0.5))
+            except queue.Empty:
+                if self.proc.poll() is not None and self.events.empty():
+                    raise AssertionError(
+                        f"peer {self.argv[2:]} exited ({self.proc.returncode}) before "
+                        f"{event!r}; stderr:\n{self.stderr()[-2000:]}") from None
+                continue
+            if ev.get("event") == event:
+                return ev
+
+    def close(self, timeout: float = 10.0) -> int:
+        if self.proc.stdin is not None and not self.proc.stdin.closed:
+            with contextlib.suppress(BrokenPipeError):
+                self.proc.stdin.close()
+        try:
+            return self.proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait(timeout=5)
+            raise AssertionError(f"peer {self.argv[2:]} did not exit within {timeout} s")
+
+
+@contextlib.contextmanager
+def peer(script: str, *args: str, domain: int, env: dict[str, str] | None = None
+         ) -> Iterator[Peer]:
+    p = Peer(script, *args, domain=domain, env=env)
+    try:
+        yield p
+    finally:
+        if p.proc.poll() is None:
+            p.close()
+
+
+@contextlib.contextmanager
+def runtime(domain: int, args: list[str] | None = None) -> Iterator[object]:
+    """The default context of this process on ``domain`` for the duration of a test."""
+    from loglo_ros import runtime as rt
+
+    old = os.environ.pop("ROS_AUTOMATIC_DISCOVERY_RANGE", None)
+    rt.init(args=["test", *(args or [])], domain_id=domain)
+    try:
+        yield rt
+    finally:
+        rt.try_shutdown()
+        if old is not None:
+            os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = old
+
+
+def spin_until(node: object, predicate: Callable[[], bool], timeout: float, what: str) -> None:
+    """Spin ``node`` until ``predicate`` holds, failing after ``timeout`` seconds."""
+    from loglo_ros import runtime as rt
+
+    wait_until(predicate, timeout, what, step=lambda: rt.spin_once(node, timeout_sec=0.02))

@@ -1,0 +1,347 @@
+"""launch/*.launch.py: they compile, and the nodes they start are the right ones.
+
+ROS 2's ``launch`` and ``launch_ros`` are absent on the embedded runtime, so the launch files
+are also executed against small recording stand-ins of the few launch classes they use
+(``DeclareLaunchArgument``, ``OpaqueFunction``, ``IncludeLaunchDescription``,
+``LaunchConfiguration``, ``PythonExpression``, ``Node``): that runs the files' own logic
+(argument parsing, scenario-derived parameters, namespaces, remaps) and records every
+``Node`` they would start. Where the real ``launch`` imports, ``generate_launch_description``
+must also return a real ``LaunchDescription``.
+"""
+
+import importlib.util
+import math
+import py_compile
+import runpy
+import sys
+import types
+from pathlib import Path
+
+import pytest
+import setuptools
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+LAUNCH = ROOT / "launch"
+SINGLE = LAUNCH / "loglo_sim.launch.py"
+TWO = LAUNCH / "two_machines.launch.py"
+
+
+# -- recording stand-ins for launch / launch_ros --------------------------------------------
+class _Entity:
+    def __init__(self, *args, **kwargs):
+        self.args = args
+        self.kwargs = kwargs
+
+
+class _LaunchDescription(_Entity):
+    pass
+
+
+class _Node(_Entity):
+    @property
+    def executable(self):
+        return self.kwargs["executable"]
+
+    def params(self):
+        """The parameters as ROS would see them: files first, then the dicts, in order."""
+        out = {}
+        for p in self.kwargs.get("parameters", []):
+            if isinstance(p, str):
+                out.update(yaml.safe_load(Path(p).read_text())["/**"]["ros__parameters"])
+            else:
+                out.update(p)
+        return out
+
+
+class _LaunchConfiguration:
+    def __init__(self, name):
+        self.name = name
+
+    def perform(self, context):
+        return context.launch_configurations[self.name]
+
+
+class _PythonExpression:
+    def __init__(self, parts):
+        self.parts = parts
+
+    def perform(self, context):
+        text = "".join(_perform(p, context) for p in self.parts)
+        return str(eval(text, {"math": math}))  # what launch's PythonExpression does
+
+
+def _perform(value, context):
+    return value.perform(context) if hasattr(value, "perform") else str(value)
+
+
+class _Context:
+    def __init__(self, configurations):
+        self.launch_configurations = dict(configurations)
+
+
+def _stub_modules():
+    mods = {name: types.ModuleType(name) for name in (
+        "launch", "launch.actions", "launch.substitutions", "launch.launch_description_sources",
+        "launch_ros", "launch_ros.actions")}
+    mods["launch"].LaunchDescription = _LaunchDescription
+    acts = mods["launch.actions"]
+    acts.DeclareLaunchArgument = type("DeclareLaunchArgument", (_Entity,), {})
+    acts.OpaqueFunction = type("OpaqueFunction", (_Entity,), {})
+    acts.IncludeLaunchDescription = type("IncludeLaunchDescription", (_Entity,), {})
+    subs = mods["launch.substitutions"]
+    subs.LaunchConfiguration = _LaunchConfiguration
+    subs.PythonExpression = _PythonExpression
+    mods["launch.launch_description_sources"].PythonLaunchDescriptionSource = type(
+        "PythonLaunchDescriptionSource", (_Entity,), {})
+    mods["launch_ros.actions"].Node = _Node
+    mods["launch"].actions = acts
+    mods["launch_ros"].actions = mods["launch_ros.actions"]
+    return mods
+
+
+@pytest.fixture
+def stub_launch(monkeypatch):
+    for name, mod in _stub_modules().items():
+        monkeypatch.setitem(sys.modules, name, mod)
+
+
+def _load(path):
+    spec = importlib.util.spec_from_file_location(f"_launch_{path.stem.replace('.', '_')}", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def run_launch(path, arguments=None):
+    """Execute ``path`` with the stand-ins; return the Node actions it would start."""
+    ld = _load(path).generate_launch_description()
+    assert isinstance(ld, _LaunchDescription)
+    (entities,) = ld.args
+    declared = {e.args[0]: e.kwargs["default_value"] for e in entities
+                if type(e).__name__ == "DeclareLaunchArgument"}
+    unknown = set(arguments or {}) - set(declared)
+    assert not unknown, f"{path.name} has no launch arguments {sorted(unknown)}"
+    context = _Context({**declared, **(arguments or {})})
+    nodes = []
+    for e in entities:
+        kind = type(e).__name__
+        if kind == "OpaqueFunction":
+            nodes.extend(a for a in e.kwargs["function"](context) if isinstance(a, _Node))
+        elif kind == "IncludeLaunchDescription":
+            (source,) = e.args
+            included = {k: _perform(v, context) for k, v in e.kwargs["launch_arguments"]}
+            nodes.extend(run_launch(Path(source.args[0]), included))
+        elif isinstance(e, _Node):
+            nodes.append(e)
+    return nodes
+
+
+def _by_exe(nodes):
+    out = {}
+    for n in nodes:
+        out.setdefault(n.executable, []).append(n)
+    return out
+
+
+@pytest.fixture(scope="module")
+def console_scripts():
+    captured = {}
+    mp = pytest.MonkeyPatch()
+    try:
+        mp.setattr(setuptools, "setup", lambda **kw: captured.update(kw))
+        mp.chdir(ROOT)
+        runpy.run_path(str(ROOT / "setup.py"), run_name="__main__")
+    finally:
+        mp.undo()
+    return {line.split("=")[0].strip() for line in captured["entry_points"]["console_scripts"]}
+
+
+@pytest.fixture
+def scenario_file(tmp_path):
+    """A small valid scenario: 4000 kg on a -20 deg slope, like the paper's case 2."""
+    path = tmp_path / "slope_test.yaml"
+    path.write_text(
+        "duration: 5.0\n"
+        "slope_deg: -20.0\n"
+        "initial:\n"
+        "  boom_angle_deg: 10.0\n"
+        "  stick_angle_deg: -60.0\n"
+        "  payload_mass: 4000.0\n"
+        "commands:\n"
+        "  boom: {interp: step, points: [[0.0, 0.0], [1.0, 0.5]]}\n")
+    return path
+
+
+# -- tests ------------------------------------------------------------------------------
+@pytest.mark.parametrize("path", sorted(LAUNCH.glob("*.launch.py")), ids=lambda p: p.name)
+def test_launch_file_compiles(path, tmp_path):
+    py_compile.compile(str(path), cfile=str(tmp_path / "x.pyc"), doraise=True)
+
+
+def test_launch_folder_holds_the_two_launch_files():
+    assert {p.name for p in LAUNCH.glob("*.launch.py")} == {SINGLE.name, TWO.name}
+
+
+def _real_launch_available():
+    try:
+        import launch
+        import launch_ros.actions  # noqa: F401
+    except ImportError as exc:
+        return False, f"ROS 2 launch/launch_ros do not import ({exc})"
+    if not hasattr(launch, "LaunchDescription"):  # launch/ of this checkout, not ROS's
+        return False, "only this repository's launch/ folder is importable, not ROS 2 launch"
+    return True, ""
+
+
+@pytest.mark.parametrize("path", [SINGLE, TWO], ids=lambda p: p.name)
+def test_generate_launch_description_returns_a_real_launch_description(path):
+    ok, reason = _real_launch_available()
+    if not ok:
+        print(f"skipping: {reason}")
+        pytest.skip(reason)
+    import launch
+
+    assert isinstance(_load(path).generate_launch_description(), launch.LaunchDescription)
+
+
+def test_single_machine_starts_sim_monitor_player_and_rsp(stub_launch, scenario_file,
+                                                          console_scripts):
+    nodes = _by_exe(run_launch(SINGLE, {"scenario": str(scenario_file)}))
+    assert set(nodes) == {"sim_node", "monitor_node", "scenario_player",
+                          "robot_state_publisher"}
+    for exe in ("sim_node", "monitor_node", "scenario_player"):
+        (n,) = nodes[exe]
+        assert n.kwargs["package"] == "loglo_ros" and exe in console_scripts
+        assert n.kwargs["namespace"] == "" and n.kwargs["name"] == exe
+        files = [p for p in n.kwargs["parameters"] if isinstance(p, str)]
+        assert files == [str(ROOT / "msg_config" / f"{exe}.yaml")]
+        assert n.kwargs["remappings"] == []
+    (rsp,) = nodes["robot_state_publisher"]
+    params = rsp.params()
+    assert params["robot_description"] == (ROOT / "urdf" / "loglo_loader.urdf").read_text()
+    sim_rate = nodes["sim_node"][0].params()["publish_rate_hz"]
+    assert params["publish_frequency"] == sim_rate
+    assert params["frame_prefix"] == ""
+
+
+def test_scenario_sets_the_initial_conditions_of_sim_and_monitor(stub_launch, scenario_file):
+    nodes = _by_exe(run_launch(SINGLE, {"scenario": str(scenario_file)}))
+    sim = nodes["sim_node"][0].params()
+    assert sim["slope"] == pytest.approx(math.radians(-20.0))
+    assert sim["initial_boom_angle"] == pytest.approx(math.radians(10.0))
+    assert sim["initial_stick_angle"] == pytest.approx(math.radians(-60.0))
+    assert sim["initial_payload_mass"] == 4000.0
+    assert sim["hydraulics"] is True
+    assert Path(sim["machine_file"]).is_file()
+    mon = nodes["monitor_node"][0].params()
+    assert mon["slope"] == sim["slope"] and mon["initial_payload_mass"] == 4000.0
+    assert mon["machine_file"] == sim["machine_file"]
+    player = nodes["scenario_player"][0].params()
+    assert Path(player["scenario"]) == scenario_file
+
+
+def test_empty_scenario_starts_no_player_and_keeps_the_file_defaults(stub_launch):
+    nodes = _by_exe(run_launch(SINGLE, {"scenario": ""}))
+    assert "scenario_player" not in nodes
+    defaults = yaml.safe_load((ROOT / "msg_config" / "sim_node.yaml").read_text())
+    sim = nodes["sim_node"][0].params()
+    for key, value in defaults["/**"]["ros__parameters"].items():
+        if key not in ("real_time_factor", "frame_prefix", "origin"):
+            assert sim[key] == value
+
+
+@pytest.mark.parametrize(("speed", "sim_time"), [("1.0", False), ("1", False), ("4.0", True),
+                                                  ("0.5", True)])
+def test_speed_sets_the_real_time_factor_and_sim_time(stub_launch, speed, sim_time):
+    nodes = _by_exe(run_launch(SINGLE, {"scenario": "", "speed": speed}))
+    assert nodes["sim_node"][0].params()["real_time_factor"] == float(speed)
+    for exe in ("monitor_node", "robot_state_publisher"):
+        assert nodes[exe][0].params()["use_sim_time"] is sim_time
+
+
+def test_player_plays_at_speed_one_on_the_simulators_clock(stub_launch, scenario_file):
+    nodes = _by_exe(run_launch(SINGLE, {"scenario": str(scenario_file), "speed": "3"}))
+    player = nodes["scenario_player"][0].params()
+    assert player["use_sim_time"] is True and player["speed"] == 1.0
+
+
+def test_rviz_and_rsp_are_optional(stub_launch):
+    nodes = _by_exe(run_launch(SINGLE, {"scenario": "", "use_rviz": "true", "use_rsp": "false"}))
+    assert "robot_state_publisher" not in nodes
+    (rviz,) = nodes["rviz2"]
+    flag, cfg = rviz.kwargs["arguments"]
+    assert flag == "-d" and Path(cfg) == ROOT / "rviz" / "loglo.rviz" and Path(cfg).is_file()
+
+
+def test_default_rviz_is_off(stub_launch):
+    assert "rviz2" not in _by_exe(run_launch(SINGLE, {"scenario": ""}))
+
+
+@pytest.mark.parametrize(("arg", "value"), [("speed", "0"), ("speed", "fast"),
+                                             ("use_rviz", "maybe"), ("origin_y", "nan")])
+def test_bad_arguments_raise_naming_the_argument(stub_launch, arg, value):
+    with pytest.raises(ValueError, match=arg):
+        run_launch(SINGLE, {"scenario": "", arg: value})
+
+
+def test_namespace_and_prefix_reach_every_node(stub_launch, scenario_file):
+    nodes = run_launch(SINGLE, {"scenario": str(scenario_file), "namespace": "m7",
+                                "frame_prefix": "m7/", "isolate_clock": "true"})
+    assert {n.kwargs["namespace"] for n in nodes} == {"m7"}
+    for n in nodes:
+        assert n.kwargs["remappings"] == [("/clock", "clock")]
+    by = _by_exe(nodes)
+    assert by["sim_node"][0].params()["frame_prefix"] == "m7/"
+    assert by["robot_state_publisher"][0].params()["frame_prefix"] == "m7/"
+    assert by["monitor_node"][0].params()["hardware_id"].endswith("/m7")
+
+
+def test_default_scenario_of_the_launch_file_is_shipped():
+    defaults = dict((n, d) for n, d, _ in _argument_table(SINGLE))
+    assert (ROOT / "scenarios" / f"{defaults['scenario']}.yaml").is_file()
+
+
+def test_default_scenarios_of_two_machines_are_shipped():
+    for name, default, _ in _argument_table(TWO):
+        if name.startswith("scenario_"):
+            assert (ROOT / "scenarios" / f"{default}.yaml").is_file(), default
+
+
+def _argument_table(path):
+    mods = _stub_modules()
+    saved = {k: sys.modules.get(k) for k in mods}
+    sys.modules.update(mods)
+    try:
+        return _load(path).ARGUMENTS
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                sys.modules.pop(k, None)
+            else:
+                sys.modules[k] = v
+
+
+def test_two_machines_run_in_separate_namespaces_frames_and_clocks(stub_launch, scenario_file):
+    nodes = run_launch(TWO, {"scenario_m1": str(scenario_file), "scenario_m2": "",
+                             "spacing": "12.5", "speed": "2.0"})
+    by_ns = {}
+    for n in nodes:
+        by_ns.setdefault(n.kwargs["namespace"], []).append(n)
+    assert set(by_ns) == {"m1", "m2"}
+    assert {n.executable for n in by_ns["m1"]} == {"sim_node", "monitor_node",
+                                                   "scenario_player", "robot_state_publisher"}
+    assert {n.executable for n in by_ns["m2"]} == {"sim_node", "monitor_node",
+                                                   "robot_state_publisher"}
+    for n in nodes:
+        assert n.kwargs["remappings"] == [("/clock", "clock")]
+        assert n.executable != "rviz2"
+    sims = {ns: next(n for n in by_ns[ns] if n.executable == "sim_node").params()
+            for ns in by_ns}
+    assert sims["m1"]["frame_prefix"] == "m1/" and sims["m2"]["frame_prefix"] == "m2/"
+    assert sims["m1"]["origin"] == [0.0, 0.0, 0.0]
+    assert sims["m2"]["origin"] == [0.0, 12.5, 0.0]
+    assert sims["m1"]["real_time_factor"] == sims["m2"]["real_time_factor"] == 2.0
+    ids = {next(n for n in by_ns[ns] if n.executable == "monitor_node").params()["hardware_id"]
+           for ns in by_ns}
+    assert len(ids) == 2

@@ -1,0 +1,237 @@
+"""The hybrid phase machine: guards, resets, energy, events, live use (Simulator)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from loglo_ros.model.hybrid import SimState, Simulator
+from loglo_ros.model.monitor import ModelPlant
+from loglo_ros.model.params import load_machine
+from loglo_ros.model.scenario import Condition, MoveTo, Schedule, Trigger
+from loglo_ros.model.stability import Phase
+from loglo_ros.paths import default_machine_file
+
+D = math.radians
+
+
+@pytest.fixture(scope="module")
+def machine():
+    return load_machine(default_machine_file())
+
+
+def _kinematic_case1(machine, *, retract=True):
+    """NOTES.md's rigid-body story of case 1: q4 50 -> 0, q5 -130 -> 0 deg in 1..10 s."""
+    sim = Simulator(machine, boom_angle=D(50), stick_angle=D(-130), payload_mass=5000.0,
+                    hydraulics=False)
+    sim.set_joint_trajectory("boom", Schedule((1.0, 10.0), (D(50), 0.0), "smooth"))
+    sim.set_joint_trajectory("stick", Schedule((1.0, 10.0), (D(-130), 0.0), "smooth"))
+    if retract:
+        sim.add_trigger(Trigger("retract", (Condition("base_tilt", "above", D(6)),),
+                                arm={"stick": MoveTo(D(-90), 1.5)}))
+    return sim
+
+
+def _run(sim, t_end, rate):
+    return [sim.advance_to(k / rate) for k in range(int(round(t_end * rate)) + 1)]
+
+
+@pytest.fixture(scope="module")
+def case1_states(machine):
+    sim = _kinematic_case1(machine)
+    states = _run(sim, 20.0, 50.0)
+    return sim, states
+
+
+def test_a_stable_pose_stays_at_rest_with_neutral_valves(machine):
+    sim = Simulator(machine, boom_angle=D(40), stick_angle=D(-110), payload_mass=2000.0)
+    s0 = sim.state
+    s = sim.advance_to(3.0)
+    assert s.phase is Phase.STABLE and sim.events == []
+    assert abs(s.boom_angle - s0.boom_angle) < 1e-6
+    assert abs(s.stick_angle - s0.stick_angle) < 1e-6
+    assert abs(s.boom_p_in - s0.boom_p_in) < 1e3  # Pa
+
+
+@pytest.mark.parametrize("slope", [0.0, D(-20.0)])
+def test_a_held_load_drifts_little_with_neutral_valves(machine, slope):
+    sim = Simulator(machine, slope=slope, boom_angle=D(50), stick_angle=D(-130),
+                    payload_mass=5000.0)
+    s = sim.advance_to(5.0)
+    assert s.phase is Phase.STABLE
+    assert abs(s.boom_angle - D(50)) < 1e-3
+    assert abs(s.stick_angle - D(-130)) < 1e-3
+    assert abs(s.boom_rate) < 1e-3 and abs(s.stick_rate) < 1e-3
+
+
+def test_holding_pressures_hold_the_static_torques(machine):
+    sim = Simulator(machine, boom_angle=D(50), stick_angle=D(-130), payload_mass=5000.0)
+    s = sim.state
+    # the arm at rest: actuator torques equal the gravity torques of the phase-1 model
+    plant = ModelPlant(machine, 0.0)
+    _, _, _, h4, h5 = plant.phase1(D(50), D(-130), 0.0, 0.0, 5000.0)
+    assert s.boom_torque == pytest.approx(h4, rel=1e-9)
+    assert s.stick_torque == pytest.approx(h5, rel=1e-9)
+    assert s.boom_acc == pytest.approx(0.0, abs=1e-9)
+
+
+def test_kinematic_case1_tells_the_paper_story(case1_states):
+    sim, states = case1_states
+    kinds = [e.kind for e in sim.events]
+    onset = next(e for e in sim.events if e.kind == "tip_onset")
+    assert onset.phase_before is Phase.STABLE and onset.phase_after is Phase.TIP_FRONT
+    assert 5.0 < onset.t < 11.0
+    assert "trigger" in kinds and "impact" in kinds
+    peak = max(s.base_tilt for s in states)
+    assert D(6.0) < peak < D(9.0)
+    assert states[-1].phase is Phase.STABLE
+    assert all(s.base_tilt >= -D(1.0) for s in states)
+
+
+def test_tip_onset_is_where_the_front_moment_crosses_zero(case1_states, machine):
+    sim, states = case1_states
+    onset = next(e for e in sim.events if e.kind == "tip_onset")
+    before = [s for s in states if s.t < onset.t]
+    after = [s for s in states if s.t > onset.t and s.phase is Phase.TIP_FRONT]
+    assert before[-1].moment_front > 0.0
+    # the guard value at the event is zero to the root-finding accuracy
+    plant = ModelPlant(machine, 0.0)
+    q4, q5 = Schedule((1.0, 10.0), (D(50), 0.0), "smooth"), \
+        Schedule((1.0, 10.0), (D(-130), 0.0), "smooth")
+    a = q4.derivatives(onset.t)
+    b = q5.derivatives(onset.t)
+    m_f, _ = plant.moments(0.0, a[0], b[0], a[1], b[1], a[2], b[2], 5000.0)
+    assert abs(m_f) < 1.0  # N m, against moments of 1e5 N m
+    # and the phase-2b dynamics then accelerate the base forward
+    assert after[0].base_tilt_acc > 0.0 and after[0].base_tilt > 0.0
+
+
+def test_impacts_lose_energy_and_rock_over_the_other_edge(case1_states):
+    sim, _ = case1_states
+    impacts = [e for e in sim.events if e.kind == "impact"]
+    assert len(impacts) >= 2
+    for e in impacts:
+        assert e.kinetic_energy_after <= e.kinetic_energy_before + 1e-9
+        assert abs(e.base_tilt) < 1e-9
+        if e.phase_after is Phase.TIP_REAR:   # front-edge tip landed on the rear edge
+            assert e.phase_before is Phase.TIP_FRONT
+            assert e.velocities_before[0] < 0.0 and e.velocities_after[0] < 0.0
+            assert abs(e.velocities_after[0]) < abs(e.velocities_before[0])
+        if e.phase_after is Phase.STABLE:
+            assert e.velocities_after[0] == 0.0
+    assert impacts[-1].phase_after is Phase.STABLE
+
+
+def test_results_do_not_depend_on_the_output_rate(machine, case1_states):
+    sim_a, _ = case1_states
+    sim_b = _kinematic_case1(machine)
+    _run(sim_b, 20.0, 7.0)
+    ta = [(e.kind, e.t) for e in sim_a.events]
+    tb = [(e.kind, e.t) for e in sim_b.events]
+    assert [k for k, _ in ta] == [k for k, _ in tb]
+    assert np.allclose([t for _, t in ta], [t for _, t in tb], rtol=0.0, atol=1e-9)
+
+
+def test_energy_is_conserved_while_tipping_with_the_arm_still(machine):
+    # 8000 kg at full reach, arm held still: the base tips forward as one rigid body
+    sim = Simulator(machine, boom_angle=0.0, stick_angle=0.0, payload_mass=8000.0,
+                    hydraulics=False)
+    assert sim.phase is Phase.TIP_FRONT   # (19) at rest says it tips at once
+    energies = []
+    for k in range(1, 40):
+        s = sim.advance_to(0.05 * k)
+        if s.phase is not Phase.TIP_FRONT:
+            break
+        energies.append(sum(sim.energy()))
+        ke = sim.energy()[0]
+    assert len(energies) > 10 and ke > 1e3
+    assert max(energies) - min(energies) < 1e-4 * ke
+
+
+def test_overturn_is_reported_and_terminal(machine):
+    sim = Simulator(machine, boom_angle=0.0, stick_angle=0.0, payload_mass=8000.0,
+                    hydraulics=False)
+    s = sim.advance_to(30.0)
+    assert s.phase is Phase.OVERTURNED
+    ev = [e for e in sim.events if e.kind == "overturn"]
+    assert len(ev) == 1 and ev[0].phase_before is Phase.TIP_FRONT
+    plant = ModelPlant(machine, 0.0)
+    assert ev[0].base_tilt == pytest.approx(plant.tipping_angle(Phase.TIP_FRONT, 0.0, 0.0,
+                                                                8000.0), abs=1e-6)
+    later = sim.advance_to(40.0)
+    assert later.base_tilt == s.base_tilt and later.t == 40.0
+
+
+class _LiftingPlant(ModelPlant):
+    """A plant whose arm lifts the base off both edges (M_f < 0 < M_r) - not physical for
+    this machine, but the phase machine must report it and stop."""
+
+    def moments(self, *args, **kwargs):
+        return -1.0, 1.0
+
+
+def test_both_lift_is_reported_and_stops(machine):
+    sim = Simulator(machine, boom_angle=D(40), stick_angle=D(-110), hydraulics=False,
+                    plant=_LiftingPlant(machine, 0.0))
+    assert sim.phase is Phase.BOTH_LIFT
+    assert [e.kind for e in sim.events] == ["both_lift"]
+    s = sim.advance_to(2.0)
+    assert s.phase is Phase.BOTH_LIFT and s.boom_angle == pytest.approx(D(40))
+
+
+def test_copy_is_independent_and_evolves_alike(machine):
+    sim = _kinematic_case1(machine)
+    sim.advance_to(5.0)
+    twin = sim.copy()
+    a = sim.advance_to(15.0)
+    b = twin.advance_to(15.0)
+    assert a.base_tilt == pytest.approx(b.base_tilt, abs=1e-7)
+    assert [e.kind for e in sim.events] == [e.kind for e in twin.events]
+    twin.set_payload(0.0)
+    assert twin.state.payload_mass == 0.0 and sim.state.payload_mass == 5000.0
+
+
+def test_small_live_steps_give_the_same_run_as_one_big_step(machine):
+    def make():
+        sim = Simulator(machine, boom_angle=D(40), stick_angle=D(-110), payload_mass=2000.0)
+        sim.set_command(boom=-0.5, stick=0.9)
+        return sim
+
+    a = make()
+    for k in range(1, 201):
+        a.set_command(boom=-0.5, stick=0.9)   # the same values again: no restart
+        sa = a.advance_to(0.01 * k)
+    b = make()
+    sb = b.advance_to(2.0)
+    assert sa.boom_angle == sb.boom_angle and sa.stick_p_in == sb.stick_p_in
+    assert a.nfev == b.nfev
+    assert abs(sa.boom_angle - D(40)) > 0.05   # it did move
+
+
+def test_payload_drop_is_an_event_and_changes_the_state(machine):
+    sim = Simulator(machine, boom_angle=D(40), stick_angle=D(-110), payload_mass=2000.0)
+    sim.advance_to(0.5)
+    sim.set_payload(0.0)
+    states = [sim.advance_to(0.5 + 0.01 * k) for k in range(1, 51)]
+    assert states[-1].payload_mass == 0.0
+    assert any(e.kind == "payload" and e.t == pytest.approx(0.5) for e in states[0].events)
+    # the unloaded arm is pushed up by the pressures that held the load
+    assert max(s.boom_angle for s in states) > D(40) + 1e-3
+
+
+def test_state_fields_are_finite_floats(machine):
+    sim = Simulator(machine, boom_angle=D(40), stick_angle=D(-110), payload_mass=2000.0)
+    sim.set_command(boom=0.8)
+    s: SimState = sim.advance_to(0.5)
+    for name in SimState.__dataclass_fields__:
+        v = getattr(s, name)
+        if isinstance(v, float):
+            assert math.isfinite(v), name
+    assert type(s.moment_front) is float
+
+
+def test_advancing_backwards_is_refused(machine):
+    sim = Simulator(machine, boom_angle=D(40), stick_angle=D(-110), hydraulics=False)
+    sim.advance_to(1.0)
+    with pytest.raises(ValueError, match="before the current time"):
+        sim.advance_to(0.5)

@@ -1,0 +1,41 @@
+"""The model core imports no ROS, no DDS, no runtime (it must run anywhere numpy does)."""
+
+import json
+import pkgutil
+import subprocess
+import sys
+
+import loglo_ros.model
+
+FORBIDDEN_PREFIXES = ("rclpy", "cyclonedds", "rosbags", "loglo_ros.runtime", "loglo_ros.ros",
+                      "loglo_ros.nodes")
+
+
+def _model_modules():
+    return sorted(f"loglo_ros.model.{m.name}"
+                  for m in pkgutil.iter_modules(loglo_ros.model.__path__))
+
+
+def test_model_package_has_the_expected_modules():
+    mods = _model_modules()
+    for name in ("params", "kinematics", "dynamics", "planar", "impact", "stability", "errors",
+                 "yamlio"):
+        assert f"loglo_ros.model.{name}" in mods
+
+
+def test_importing_every_model_module_pulls_in_no_ros_dds_or_runtime():
+    mods = _model_modules()
+    code = (
+        "import importlib, json, sys\n"
+        f"for m in {mods!r}:\n"
+        "    importlib.import_module(m)\n"
+        "print(json.dumps(sorted(sys.modules)))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120, check=True)
+    loaded = json.loads(out.stdout.strip().splitlines()[-1])
+    bad = [m for m in loaded
+           if any(m == p or m.startswith(p + ".") for p in FORBIDDEN_PREFIXES)]
+    assert bad == []
+    # the check is live: the modules really were imported in the subprocess
+    assert set(mods) <= set(loaded)

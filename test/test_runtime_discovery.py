@@ -1,0 +1,99 @@
+"""Domain ids and discovery range: isolation between domains, LOCALHOST default, OFF."""
+
+import pytest
+from runtime_peers.harness import peer, spin_until, unique_domain, unique_topic
+
+from loglo_ros import runtime as rt
+from loglo_ros.runtime.discovery import (
+    DiscoveryRange,
+    cyclone_config,
+    settings_from_env,
+)
+from loglo_ros.runtime.errors import RosArgumentError
+
+
+def test_different_domain_ids_hear_nothing_of_each_other() -> None:
+    domain_a = unique_domain()
+    domain_b = unique_domain()
+    assert domain_a != domain_b
+    topic = "/" + unique_topic("isolated")
+    ctx_a, ctx_b = rt.Context(), rt.Context()
+    ctx_a.init(["t"], domain_id=domain_a, install_signal_handlers=False)
+    ctx_b.init(["t"], domain_id=domain_b, install_signal_handlers=False)
+    try:
+        js = rt.get_message("sensor_msgs/msg/JointState")
+        node_a = rt.Node("a", context=ctx_a)
+        node_b = rt.Node("b", context=ctx_b)
+        got_a: list = []
+        got_b: list = []
+        node_a.create_subscription(js, topic, got_a.append, 10)
+        sub_b = node_b.create_subscription(js, topic, got_b.append, 10)
+        with peer("ros_peer.py", "pub", "--topic", topic, "--count", "3",
+                  domain=domain_a) as p:
+            p.expect("done")
+            spin_until(node_a, lambda: len(got_a) >= 3, 15, "domain A's samples")
+            for _ in range(10):
+                rt.spin_once(node_b, timeout_sec=0.02)
+            assert node_a.count_publishers(topic) == 1
+            assert node_b.count_publishers(topic) == 0
+        assert got_b == [] and sub_b.get_publisher_count() == 0
+        node_a.destroy_node()
+        node_b.destroy_node()
+    finally:
+        ctx_a.try_shutdown()
+        ctx_b.try_shutdown()
+
+
+def test_discovery_range_off_is_not_discovered_from_localhost() -> None:
+    domain = unique_domain()
+    topic = "/" + unique_topic("off")
+    with pytest.MonkeyPatch.context() as mp:
+        mp.delenv("ROS_AUTOMATIC_DISCOVERY_RANGE", raising=False)
+        rt.init(args=["t"], domain_id=domain)
+    try:
+        node = rt.Node("watcher")
+        got: list = []
+        node.create_subscription(rt.get_message("sensor_msgs/msg/JointState"), topic,
+                                 got.append, 10)
+        with peer("ros_peer.py", "pub", "--topic", topic, "--count", "50", "--tag", "off",
+                  "--no-wait-match", "--period", "0.01", domain=domain,
+                  env={"ROS_AUTOMATIC_DISCOVERY_RANGE": "OFF"}) as hidden, \
+                peer("ros_peer.py", "pub", "--topic", topic, "--count", "3", "--tag", "on",
+                     domain=domain) as control:
+            hidden.expect("ready")
+            control.expect("done")
+            spin_until(node, lambda: len(got) >= 3, 15, "the LOCALHOST control's samples")
+            hidden.expect("done")
+            assert node.count_publishers(topic) == 1
+        assert {m.name[0][:2] for m in got} == {"on"}
+        node.destroy_node()
+    finally:
+        rt.try_shutdown()
+
+
+def test_localhost_is_the_default_configuration() -> None:
+    s = settings_from_env({})
+    assert (s.domain_id, s.range) == (0, DiscoveryRange.LOCALHOST)
+    xml = cyclone_config(s)
+    assert '<NetworkInterface address="127.0.0.1" multicast="false"/>' in xml
+    assert "<AllowMulticast>false</AllowMulticast>" in xml
+    assert "<ParticipantIndex>auto</ParticipantIndex>" in xml
+    assert '<Peer address="localhost"/>' in xml
+
+
+def test_environment_selects_domain_range_and_peers() -> None:
+    s = settings_from_env({"ROS_DOMAIN_ID": "42", "ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"})
+    assert (s.domain_id, s.range) == (42, DiscoveryRange.SUBNET)
+    assert cyclone_config(s) is None  # Cyclone's own multicast defaults
+    s = settings_from_env({"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET",
+                           "ROS_STATIC_PEERS": "10.0.0.2;host-b"})
+    assert '<Peer address="10.0.0.2"/><Peer address="host-b"/>' in cyclone_config(s)
+    off = cyclone_config(settings_from_env({"ROS_AUTOMATIC_DISCOVERY_RANGE": "off"}))
+    assert "<ParticipantIndex>none</ParticipantIndex>" in off and "Peer" not in off
+    assert "<Tag>ros_discovery_off_" in off  # rmw_cyclonedds: a per-process domain tag
+    uri = cyclone_config(settings_from_env({"CYCLONEDDS_URI": "file:///etc/cdds.xml"}))
+    assert uri.endswith(",file:///etc/cdds.xml")
+    for bad in ({"ROS_DOMAIN_ID": "x"}, {"ROS_DOMAIN_ID": "300"},
+                {"ROS_AUTOMATIC_DISCOVERY_RANGE": "PLANET"}):
+        with pytest.raises(RosArgumentError, match="ROS_"):
+            settings_from_env(bad)
