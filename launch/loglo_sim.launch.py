@@ -123,8 +123,9 @@ def machine_actions(*, scenario: str, speed: float, namespace: str, frame_prefix
                   "origin": [0.0, origin_y, 0.0]}
     monitor_params = {**monitor_over, "use_sim_time": sim_time, "frame_prefix": frame_prefix}
     if namespace:  # tell the machines apart in /diagnostics
-        base_id = node_params(share, "monitor_node")["hardware_id"]
-        monitor_params["hardware_id"] = f"{base_id}/{namespace.strip('/')}"
+        ns = namespace.strip("/")
+        for params, node in ((sim_params, "sim_node"), (monitor_params, "monitor_node")):
+            params["hardware_id"] = f"{node_params(share, node)['hardware_id']}/{ns}"
     actions: list[Any] = [
         Node(package=PACKAGE, executable="sim_node", name="sim_node", namespace=namespace,
              output="screen", parameters=[str(cfg / "sim_node.yaml"), sim_params],

@@ -536,6 +536,66 @@ def plan(scenario_name: str, *, speed: float, rate: float = 100.0) -> DemoPlan:
     return DemoPlan(sim, monitor, player, sc.duration, sim_time)
 
 
+@dataclass(frozen=True)
+class PlayResult:
+    """How a live run ended: each node's exit code, and whether the player finished."""
+
+    exit_codes: dict[str, int]
+    completed: bool
+
+
+def play(rec: Any, pl: DemoPlan, *, domain_id: int, log_dir: Path | None, timeout: float,
+         on_update: Any = None, tail: float = 0.5) -> PlayResult:
+    """Run one scenario live: monitor and simulator first, the player once they are up.
+
+    ``rec`` (a :class:`Recorder` on the same domain) is spun throughout; ``on_update(t0)``
+    is called after each spin once samples flow (``t0``: stamp of the first joint state).
+    Returns when the player has finished (plus ``tail`` seconds of recording) or after
+    ``timeout`` wall seconds; every child process is stopped on the way out, whatever
+    happens (Ctrl-C included).
+    """
+    procs: list[NodeProcess] = []
+    completed = False
+    codes: dict[str, int] = {}
+    t_start = time.monotonic()
+    try:
+        procs.append(launch_node("monitor_node", params=pl.monitor, domain_id=domain_id,
+                                 log_dir=log_dir))
+        procs.append(launch_node("sim_node", params=pl.sim, domain_id=domain_id,
+                                 log_dir=log_dir))
+        # The player starts once the simulator and the monitor are up (their latched
+        # topics arrived), so the run is recorded from its first sample.
+        spin_until(rec, lambda: ("/model/phase" in rec.latest
+                                 and "/tipover/state" in rec.latest), procs=procs,
+                   timeout=60.0, what="the simulator and the monitor to come up")
+        player = launch_node("scenario_player", params=pl.player, domain_id=domain_id,
+                             log_dir=log_dir)
+        procs.append(player)
+        t0: float | None = None
+        while time.monotonic() - t_start < timeout:
+            ros.spin_once(rec, timeout_sec=0.02)
+            if t0 is None and rec.js_stamp is not None:
+                t0 = rec.js_stamp
+            if t0 is not None and on_update is not None:
+                on_update(t0)
+            if not player.alive():
+                completed = player.popen.returncode == 0
+                if not completed:
+                    raise RuntimeError(f"scenario_player failed (code "
+                                       f"{player.popen.returncode}): ...{player.log()[-800:]}")
+                break
+            for p in procs:
+                if not p.alive() and p is not player:
+                    raise RuntimeError(f"{p.name} exited early (code {p.popen.returncode}):"
+                                       f" ...{p.log()[-800:]}")
+        end = time.monotonic() + tail
+        while time.monotonic() < end:
+            ros.spin_once(rec, timeout_sec=0.02)
+    finally:
+        codes = stop_all(procs)
+    return PlayResult(codes, completed)
+
+
 def run(ns: argparse.Namespace) -> int:
     """Run the demo described by the parsed options."""
     from .model.errors import ConfigError
@@ -557,43 +617,17 @@ def run(ns: argparse.Namespace) -> int:
           f"ROS_DOMAIN_ID={domain}, runtime {ros.RUNTIME}; output in {out}", flush=True)
     ros.init(args=["loglo_demo"])
     rec = Recorder(keep_records=not ns.no_mcap)
-    procs: list[NodeProcess] = []
     view = LiveView(tty=sys.stdout.isatty() and not ns.plain)
     timeout = ns.timeout if ns.timeout is not None else pl.duration / ns.speed + 60.0
-    t_start = time.monotonic()
     rc = EXIT_OK
+    codes: dict[str, int] = {}
     try:
-        logs = out / "logs"
-        procs.append(launch_node("monitor_node", params=pl.monitor, domain_id=domain,
-                                 log_dir=logs))
-        procs.append(launch_node("sim_node", params=pl.sim, domain_id=domain, log_dir=logs))
-        # The player starts once the simulator and the monitor are up (their latched
-        # topics arrived), so the run is recorded from its first sample.
-        spin_until(rec, lambda: ("/model/phase" in rec.latest
-                                 and "/tipover/state" in rec.latest), procs=procs,
-                   timeout=60.0, what="the simulator and the monitor to come up")
-        player = launch_node("scenario_player", params=pl.player, domain_id=domain,
-                             log_dir=logs)
-        procs.append(player)
-        t0: float | None = None
-        while time.monotonic() - t_start < timeout:
-            ros.spin_once(rec, timeout_sec=0.02)
-            if t0 is None and rec.js_stamp is not None:
-                t0 = rec.js_stamp
-            if t0 is not None:
-                view.show(snapshot(rec, t0))
-            if not player.alive():
-                break
-            for p in procs:
-                if not p.alive() and p is not player:
-                    raise RuntimeError(f"{p.name} exited early (code {p.popen.returncode}); "
-                                       f"see {p.log_path}")
-        else:
+        res = play(rec, pl, domain_id=domain, log_dir=out / "logs", timeout=timeout,
+                   on_update=lambda t0: view.show(snapshot(rec, t0)))
+        codes = res.exit_codes
+        if not res.completed:
             print(f"\nloglo-ros demo: timed out after {timeout:g} s", file=sys.stderr)
             rc = EXIT_FAILED
-        tail = time.monotonic() + 0.5
-        while time.monotonic() < tail:
-            ros.spin_once(rec, timeout_sec=0.02)
     except KeyboardInterrupt:
         print("\nloglo-ros demo: interrupted", file=sys.stderr)
         rc = EXIT_FAILED
@@ -602,7 +636,6 @@ def run(ns: argparse.Namespace) -> int:
         rc = EXIT_FAILED
     finally:
         view.close()
-        codes = stop_all(procs)
     t0 = rec.values("/joint_states").t[0] if rec.values("/joint_states").t else 0.0
     summary = summarize(rec, t0)
     summary.update(scenario=ns.scenario, speed=ns.speed, domain_id=domain,

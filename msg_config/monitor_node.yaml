@@ -33,6 +33,8 @@
     # stale (then tipover/state = stale and the warning is raised: fail closed).
     expected_rate_hz: 100.0
     stale_periods: 3
+    # A header stamp more than this (s) ahead of the node's clock is rejected as bad input.
+    max_future_stamp: 0.5
     # Window (s) of the least-squares polynomial differentiator that estimates the joint
     # accelerations from the joint-state positions (10 samples at 100 Hz). Assumption: short
     # against the arm's motions (about 1 s), long enough to smooth 100 Hz quantisation.

@@ -11,3 +11,10 @@
     # /clock only when its real_time_factor is not 1, so this is false by default;
     # launch/loglo_sim.launch.py sets it to true when speed != 1.
     use_sim_time: false
+    # Wall-clock mode: command publish rate (Hz); with use_sim_time the commands go out on
+    # every /clock message instead.
+    publish_rate_hz: 100.0
+    # Wall-clock mode: wait up to this long (s) for a subscriber on the command topics.
+    wait_for_sim: 10.0
+    # At the end send neutral commands and exit (false: idle).
+    exit_at_end: true

@@ -33,3 +33,13 @@
     imu_frame: base_link
     # Resting position of base_footprint in the world frame (m): place two machines apart.
     origin: [0.0, 0.0, 0.0]
+    # A scenario name or file whose initial pose, payload, slope, hydraulics flag and machine
+    # override the parameters above ("" = none; launch/loglo_sim.launch.py passes them as
+    # parameters instead).
+    scenario: ""
+    # true: hold the initial state until the first valve command arrives.
+    start_on_command: false
+    # /diagnostics: hardware_id and period (s).
+    hardware_id: loglo_sim
+    diagnostic_period: 1.0
+    # publish_clock (bool) is not set here on purpose: it defaults to real_time_factor != 1.

@@ -294,7 +294,8 @@ def test_namespace_and_prefix_reach_every_node(stub_launch, scenario_file):
     by = _by_exe(nodes)
     assert by["sim_node"][0].params()["frame_prefix"] == "m7/"
     assert by["robot_state_publisher"][0].params()["frame_prefix"] == "m7/"
-    assert by["monitor_node"][0].params()["hardware_id"].endswith("/m7")
+    assert by["monitor_node"][0].params()["hardware_id"] == "cat215b/m7"
+    assert by["sim_node"][0].params()["hardware_id"] == "loglo_sim/m7"
 
 
 def test_default_scenario_of_the_launch_file_is_shipped():

@@ -235,3 +235,28 @@ def test_advancing_backwards_is_refused(machine):
     sim.advance_to(1.0)
     with pytest.raises(ValueError, match="before the current time"):
         sim.advance_to(0.5)
+
+
+@pytest.mark.parametrize("method", ["RK45", "Radau"])
+def test_the_story_does_not_depend_on_the_solver(machine, case1_states, method):
+    from loglo_ros.model.hybrid import Tolerances
+
+    ref, _ = case1_states
+    sim = Simulator(machine, boom_angle=D(50), stick_angle=D(-130), payload_mass=5000.0,
+                    hydraulics=False, tolerances=Tolerances(method=method))
+    sim.set_joint_trajectory("boom", Schedule((1.0, 10.0), (D(50), 0.0), "smooth"))
+    sim.set_joint_trajectory("stick", Schedule((1.0, 10.0), (D(-130), 0.0), "smooth"))
+    sim.add_trigger(Trigger("retract", (Condition("base_tilt", "above", D(6)),),
+                            arm={"stick": MoveTo(D(-90), 1.5)}))
+    states = _run(sim, 20.0, 20.0)
+    # the base never goes through the ground: tilt >= 0 turning on the front edge, <= 0 on
+    # the rear edge (a landing within the first step after an impact must not be missed)
+    for s in states:
+        if s.phase is Phase.TIP_FRONT:
+            assert s.base_tilt >= -1e-9
+        if s.phase is Phase.TIP_REAR:
+            assert s.base_tilt <= 1e-9
+    kinds = [e.kind for e in sim.events]
+    assert kinds == [e.kind for e in ref.events]
+    assert sim.events[0].t == pytest.approx(ref.events[0].t, abs=1e-4)
+    assert sim.events[-1].t == pytest.approx(ref.events[-1].t, abs=1e-3)

@@ -2,6 +2,7 @@
 
 import ast
 import re
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -69,8 +70,10 @@ def test_readme_holds_one_test_command_for_ci():
     assert block, "a code block must follow <!-- test-command -->"
     lines = [ln for ln in block.group(1).splitlines() if ln.strip()]
     assert len(lines) == 1 and "pytest" in lines[0]
-    ci = (ROOT / ".ci" / "run").read_text()
-    assert "<!-- test-command -->" in ci
+    proc = subprocess.run(["bash", str(ROOT / ".ci" / "run"), "--print-test-command"],
+                          capture_output=True, text=True, timeout=30)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == lines[0].strip()
 
 
 def test_readme_gives_the_two_set_up_commands():

@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+from cyclonedds.idl import IdlStruct
+from cyclonedds.idl._support import Endianness
 from rosbags.typesys import Stores, get_typestore
 
 from loglo_ros.runtime import messages
@@ -24,8 +26,9 @@ USED_TYPES = [
     "rcl_interfaces/msg/ParameterDescriptor",
 ]
 
-_INT_RANGE = {"int8": (-128, 127), "uint8": (0, 255), "char": (0, 255), "int16": (-2**15, 2**15 - 1),
-              "uint16": (0, 2**16 - 1), "int32": (-2**31, 2**31 - 1), "uint32": (0, 2**32 - 1),
+_INT_RANGE = {"int8": (-128, 127), "uint8": (0, 255), "char": (0, 255),
+              "int16": (-2**15, 2**15 - 1), "uint16": (0, 2**16 - 1),
+              "int32": (-2**31, 2**31 - 1), "uint32": (0, 2**32 - 1),
               "int64": (-2**63, 2**63 - 1), "uint64": (0, 2**64 - 1)}
 _NP = {"bool": bool, "int8": np.int8, "uint8": np.uint8, "char": np.uint8, "byte": np.uint8,
        "int16": np.int16, "uint16": np.uint16, "int32": np.int32, "uint32": np.uint32,
@@ -108,6 +111,19 @@ def test_writer_bytes_equal_rosbags_cdr(typename: str) -> None:
         assert wire == expected, typename
         assert wire[:4] == b"\x00\x01\x00\x00"
         assert cls.deserialize(wire) == ours
+
+
+@pytest.mark.parametrize("typename", USED_TYPES)
+def test_generated_codec_matches_cyclone_idl_machines(typename: str) -> None:
+    rng = np.random.default_rng(7)
+    cls = messages.get_message(typename)
+    for _ in range(5):
+        ours = _random(rng, typename)
+        slow = IdlStruct.serialize(ours, use_version_2=False)  # Cyclone's own machines
+        assert ours.serialize() == slow
+        assert cls.deserialize(slow) == IdlStruct.deserialize.__func__(cls, slow) == ours
+        big = IdlStruct.serialize(ours, endianness=Endianness.Big, use_version_2=False)
+        assert big[:2] == b"\x00\x00" and cls.deserialize(big) == ours  # falls back
 
 
 def test_default_message_bytes_equal_rosbags_defaults() -> None:

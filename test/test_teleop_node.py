@@ -5,6 +5,7 @@ with its stdin a pipe; this process subscribes on the same private domain.
 """
 
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -123,9 +124,9 @@ def test_held_key_streams_the_command_and_release_returns_it_to_zero(probe, tele
     # hold "i" (boom up): a key every 50 ms for 0.6 s, like a terminal's auto-repeat
     end = time.monotonic() + 0.6
     while time.monotonic() < end:
+        last_send = time.monotonic()  # the teleop reads the key at this time or later
         _send(teleop, "i\n")
         probe.spin_for(0.05)
-    last_key = time.monotonic()
     probe.spin_until(lambda: boom and boom[-1][1] == 0.0, "the zero command after release")
     probe.spin_for(0.5)  # nothing more may come while idle
     values = [v for _, v in boom]
@@ -133,7 +134,7 @@ def test_held_key_streams_the_command_and_release_returns_it_to_zero(probe, tele
     assert all(v == pytest.approx(0.8) for v in values[:-1])
     assert len(values) >= 5  # re-published while held
     zero_at = boom[-1][0]
-    assert zero_at - last_key >= 0.25  # not before the deadman time (0.3 s)
+    assert zero_at - last_send >= 0.29  # not before the deadman time (0.3 s)
     stick = [v for _, v in probe.got[topics.STICK_COMMAND]]
     assert len(stick) == len(values) and set(stick) == {0.0}
 
@@ -177,15 +178,17 @@ def test_end_of_input_zeroes_a_moving_arm_and_exits_cleanly(probe, teleop):
     assert teleop.wait(timeout=TIMEOUT) == 0
 
 
-def test_bad_parameter_exits_with_a_clear_error(tmp_path):
-    proc = _start_teleop(_domain("bad_parameter"), "key_timeout:=-1.0")
+@pytest.mark.parametrize("param", ["key_timeout:=-1.0", "key_timeout:=1", "rate_hz:=0.0"],
+                         ids=["negative", "integer-for-double", "zero-rate"])
+def test_bad_parameter_exits_with_a_clear_error(param):
+    proc = _start_teleop(_domain("bad_parameter" + param), param)
     try:
         out, err = proc.communicate(timeout=TIMEOUT)
     finally:
         if proc.poll() is None:
             proc.kill()
     assert proc.returncode == 2
-    assert b"key_timeout" in err and b"Traceback" not in err
+    assert param.split(":=")[0].encode() in err and b"Traceback" not in err
 
 
 def test_runtime_parameter_changes_are_validated(probe):
@@ -203,3 +206,10 @@ def test_runtime_parameter_changes_are_validated(probe):
         assert node.rate_hz == 20.0
     finally:
         node.destroy_node()
+
+
+def test_ctrl_c_exits_cleanly(probe, teleop):
+    _wait_matched(probe, teleop)
+    teleop.send_signal(signal.SIGINT)
+    assert teleop.wait(timeout=TIMEOUT) == 0
+    assert b"Traceback" not in teleop.stderr.read()

@@ -45,6 +45,7 @@ from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 from scipy.optimize import brentq
 
 from .errors import IntegrationError
+from .hydraulics import derivatives as hyd_derivatives
 from .scenario import MoveTo, Quintic, Schedule, Trigger, quintic_move
 from .stability import Phase
 
@@ -94,6 +95,7 @@ class Tolerances:
     method: str = "LSODA"
     event_xtol: float = 1e-12
     past_event: float = 1e-10
+    restart_step: float = 1e-3
 
     def atol(self, n: int) -> np.ndarray:
         """The absolute tolerance vector for a state of length ``n`` (6 or 12)."""
@@ -118,6 +120,16 @@ class Plant(Protocol):
     def phase2(self, edge: Phase, tilt: float, q4: float, q5: float, w: float, v4: float,
                v5: float, m_p: float) -> tuple[np.ndarray, np.ndarray]:
         """(D 3x3, b 3) of the base turning on ``edge``, coordinates (tilt, q4, q5)."""
+
+    def phase2_accelerations(self, edge: Phase, tilt: float, q4: float, q5: float, w: float,
+                             v4: float, v5: float, tau4: float, tau5: float, m_p: float
+                             ) -> tuple[float, float, float]:
+        """(tilt acc, a4, a5) of the base turning on ``edge`` under arm torques (N m)."""
+
+    def phase2_base_acceleration(self, edge: Phase, tilt: float, q4: float, q5: float,
+                                 w: float, v4: float, v5: float, a4: float, a5: float,
+                                 m_p: float) -> float:
+        """Tilt acceleration (rad/s^2) with the arm accelerations prescribed."""
 
     def moments(self, tilt: float, q4: float, q5: float, v4: float, v5: float, a4: float,
                 a5: float, m_p: float) -> tuple[float, float]:
@@ -276,10 +288,8 @@ def _kinematic_arm(inp: Inputs, t: float) -> tuple[float, float, float, float, f
 def _hyd_rates(ctx: _Context, inp: Inputs, t: float, y: Sequence[float]
                ) -> tuple[float, ...]:
     """Hydraulic state rates (6) and joint torques (2) from M2's :func:`derivatives`."""
-    from .hydraulics import derivatives
-
     ub, us = inp.commands(t)
-    return derivatives(ctx.hyd, y[Q4], y[Q5], y[V4], y[V5], y[PBI:SS + 1], ub, us)
+    return hyd_derivatives(ctx.hyd, y[Q4], y[Q5], y[V4], y[V5], y[PBI:SS + 1], ub, us)
 
 
 def _solve2(d11: float, d12: float, d22: float, r1: float, r2: float) -> tuple[float, float]:
@@ -294,17 +304,14 @@ def rhs_stable(ctx: _Context, inp: Inputs, t: float, y: np.ndarray) -> np.ndarra
     D(q) a = tau - (C + H), eq. (1) with n = 2. Kinematic mode: nothing but the arm
     trajectory moves.
     """
-    dy = np.zeros_like(y)
     if ctx.hyd is None:
         _, _, v4, v5, a4, a5 = _kinematic_arm(inp, t)
-        dy[Q4], dy[Q5], dy[V4], dy[V5] = v4, v5, a4, a5
-        return dy
-    h = _hyd_rates(ctx, inp, t, y)
-    d11, d12, d22, b1, b2 = ctx.plant.phase1(y[Q4], y[Q5], y[V4], y[V5], inp.payload_mass)
+        return np.array([0.0, v4, v5, 0.0, a4, a5])
+    x = y.tolist()
+    h = _hyd_rates(ctx, inp, t, x)
+    d11, d12, d22, b1, b2 = ctx.plant.phase1(x[Q4], x[Q5], x[V4], x[V5], inp.payload_mass)
     a4, a5 = _solve2(d11, d12, d22, h[6] - b1, h[7] - b2)
-    dy[Q4], dy[Q5], dy[V4], dy[V5] = y[V4], y[V5], a4, a5
-    dy[PBI:SS + 1] = h[:6]
-    return dy
+    return np.array([0.0, x[V4], x[V5], 0.0, a4, a5, h[0], h[1], h[2], h[3], h[4], h[5]])
 
 
 def rhs_tipping(edge: Phase, ctx: _Context, inp: Inputs, t: float, y: np.ndarray
@@ -314,22 +321,16 @@ def rhs_tipping(edge: Phase, ctx: _Context, inp: Inputs, t: float, y: np.ndarray
     Kinematic mode: the arm accelerations are prescribed and the first row of (1) gives the
     base acceleration, D11 w_dot = -b1 - D12 a4 - D13 a5.
     """
-    dy = np.zeros_like(y)
+    x = y.tolist()
     if ctx.hyd is None:
         q4, q5, v4, v5, a4, a5 = _kinematic_arm(inp, t)
-        D, b = ctx.plant.phase2(edge, y[TILT], q4, q5, y[W], v4, v5, inp.payload_mass)
-        dy[TILT] = y[W]
-        dy[W] = -(b[0] + D[0, 1] * a4 + D[0, 2] * a5) / D[0, 0]
-        dy[Q4], dy[Q5], dy[V4], dy[V5] = v4, v5, a4, a5
-        return dy
-    h = _hyd_rates(ctx, inp, t, y)
-    D, b = ctx.plant.phase2(edge, y[TILT], y[Q4], y[Q5], y[W], y[V4], y[V5],
-                            inp.payload_mass)
-    acc = np.linalg.solve(D, np.array([-b[0], h[6] - b[1], h[7] - b[2]]))
-    dy[TILT], dy[Q4], dy[Q5] = y[W], y[V4], y[V5]
-    dy[W], dy[V4], dy[V5] = acc
-    dy[PBI:SS + 1] = h[:6]
-    return dy
+        wd = ctx.plant.phase2_base_acceleration(edge, x[TILT], q4, q5, x[W], v4, v5, a4, a5,
+                                                inp.payload_mass)
+        return np.array([x[W], v4, v5, wd, a4, a5])
+    h = _hyd_rates(ctx, inp, t, x)
+    wd, a4, a5 = ctx.plant.phase2_accelerations(edge, x[TILT], x[Q4], x[Q5], x[W], x[V4],
+                                                x[V5], h[6], h[7], inp.payload_mass)
+    return np.array([x[W], x[V4], x[V5], wd, a4, a5, h[0], h[1], h[2], h[3], h[4], h[5]])
 
 
 def _rhs(phase: Phase, ctx: _Context, inp: Inputs) -> Callable[[float, np.ndarray], np.ndarray]:
@@ -364,18 +365,42 @@ def stable_accelerations(ctx: _Context, inp: Inputs, t: float, y: Sequence[float
 
 
 # -- guards (named scalar functions; the crossing direction is their attribute) ------------
+def resting_moments(ctx: _Context, inp: Inputs, t: float, y: Sequence[float]
+                    ) -> tuple[float, float]:
+    """(M_f, M_r) in N m with the base at rest and the arm accelerations of phase 1."""
+    x = y.tolist() if isinstance(y, np.ndarray) else y
+    q4, q5, v4, v5 = arm_state(ctx, inp, t, x)
+    a4, a5, _, _ = stable_accelerations(ctx, inp, t, x)
+    return ctx.plant.moments(0.0, q4, q5, v4, v5, a4, a5, inp.payload_mass)
+
+
 def guard_tip_front(ctx: _Context, inp: Inputs, t: float, y: Sequence[float]) -> float:
     """Phase 1 -> 2b when M_f crosses zero downward (eq. (19)); value M_f in N m."""
-    q4, q5, v4, v5 = arm_state(ctx, inp, t, y)
-    a4, a5, _, _ = stable_accelerations(ctx, inp, t, y)
-    return ctx.plant.moments(0.0, q4, q5, v4, v5, a4, a5, inp.payload_mass)[0]
+    return resting_moments(ctx, inp, t, y)[0]
 
 
 def guard_tip_rear(ctx: _Context, inp: Inputs, t: float, y: Sequence[float]) -> float:
     """Phase 1 -> 2a when M_r crosses zero upward (eq. (19)); value M_r in N m."""
-    q4, q5, v4, v5 = arm_state(ctx, inp, t, y)
-    a4, a5, _, _ = stable_accelerations(ctx, inp, t, y)
-    return ctx.plant.moments(0.0, q4, q5, v4, v5, a4, a5, inp.payload_mass)[1]
+    return resting_moments(ctx, inp, t, y)[1]
+
+
+class _LastValue:
+    """Remember the last (t, y) -> value of an expensive function.
+
+    Both tip guards need the same moments at the same point.
+    """
+
+    def __init__(self, fn: Callable[[float, np.ndarray], Any]) -> None:
+        self.fn = fn
+        self.key: tuple[float, bytes] | None = None
+        self.value: Any = None
+
+    def __call__(self, t: float, y: np.ndarray) -> Any:
+        key = (t, np.asarray(y).tobytes())
+        if key != self.key:
+            self.value = self.fn(t, y)
+            self.key = key
+        return self.value
 
 
 def guard_touchdown(ctx: _Context, inp: Inputs, t: float, y: Sequence[float]) -> float:
@@ -518,6 +543,7 @@ class Simulator:
         self._events: list[HybridEvent] = []
         self._reported = 0
         self.nfev = 0
+        self._last_h: float | None = None
         self._begin_segment(self._t, self._y, self._phase, check_entry=True)
 
     # -- public API ------------------------------------------------------------------------
@@ -719,8 +745,13 @@ class Simulator:
         fun = _rhs(phase, self._ctx, self._inp)
         counted = self._counting(fun)
         cls = _METHODS[self.tol.method]
+        kw = {}
+        if self._last_h is not None and self.tol.restart_step:
+            # restart with the step size the last segment ended with (capped): saves the
+            # solver's cautious start after every input change of a live run
+            kw["first_step"] = min(self._last_h, self.tol.restart_step, t_bound - t)
         self._solver = cls(counted, t, y, t_bound, max_step=self.tol.max_step,
-                           rtol=self.tol.rtol, atol=self.tol.atol(len(y)))
+                           rtol=self.tol.rtol, atol=self.tol.atol(len(y)), **kw)
         self._g_old = [g.fn(t, y) for g in self._guards]
         self._pieces.append(_Piece(t, t, phase, self._inp, None, y.copy()))
         # a trigger that already holds fires now
@@ -754,10 +785,10 @@ class Simulator:
         ctx, inp = self._ctx, self._inp
         gs: list[_Guard] = []
         if phase is Phase.STABLE:
-            gs.append(_Guard("tip_front", lambda t, y: guard_tip_front(ctx, inp, t, y), -1,
-                             "tip"))
-            gs.append(_Guard("tip_rear", lambda t, y: guard_tip_rear(ctx, inp, t, y), +1,
-                             "tip"))
+            # guard_tip_front and guard_tip_rear, sharing one evaluation of the moments
+            both = _LastValue(lambda t, y: resting_moments(ctx, inp, t, y))
+            gs.append(_Guard("tip_front", lambda t, y: both(t, y)[0], -1, "tip"))
+            gs.append(_Guard("tip_rear", lambda t, y: both(t, y)[1], +1, "tip"))
         else:
             edge = phase
             gs.append(_Guard("touchdown", lambda t, y: guard_touchdown(ctx, inp, t, y),
@@ -799,6 +830,7 @@ class Simulator:
             raise IntegrationError(f"integration failed at t = {solver.t:.6g} s in phase "
                                    f"{self._phase.value}: {msg}")
         t_old, t_new = solver.t_old, solver.t
+        self._last_h = t_new - t_old
         y_new = solver.y
         if not np.all(np.isfinite(y_new)):
             raise IntegrationError(f"non-finite state at t = {t_new:.6g} s")
@@ -806,13 +838,18 @@ class Simulator:
         g_new = [g.fn(t_new, y_new) for g in self._guards]
         hit: tuple[float, int] | None = None
         for i, g in enumerate(self._guards):
-            a, b = self._g_old[i], g_new[i]
-            if (g.direction >= 0 and a < 0.0 <= b) or (g.direction <= 0 and a > 0.0 >= b):
+            bracket = _crossing(g, self._g_old[i], g_new[i], t_old, t_new, sol)
+            if bracket is None:
+                continue
+            t0, t1 = bracket
+            if t0 == t1:
+                te = t0
+            else:
                 fn = g.fn
-                te = brentq(lambda tt, fn=fn: fn(tt, sol(tt)), t_old, t_new,
+                te = brentq(lambda tt, fn=fn: fn(tt, sol(tt)), t0, t1,
                             xtol=self.tol.event_xtol, rtol=4 * np.finfo(float).eps)
-                if hit is None or te < hit[0]:
-                    hit = (te, i)
+            if hit is None or te < hit[0]:
+                hit = (te, i)
         last = self._pieces[-1]
         if last.sol is None and last.t1 == last.t0:
             self._pieces.pop()
@@ -981,6 +1018,34 @@ class Simulator:
 
 
 _MOVING = (Phase.STABLE, Phase.TIP_FRONT, Phase.TIP_REAR)
+_PROBES = (1e-3, 1e-2, 0.1, 0.25, 0.5, 0.75)
+
+
+def _crossing(g: _Guard, a: float, b: float, t_old: float, t_new: float,
+              sol: Callable[[float], np.ndarray]) -> tuple[float, float] | None:
+    """The bracket [t0, t1] of a crossing of guard ``g`` in its direction within a step.
+
+    ``a``, ``b``: guard values at the step's ends. A guard that starts the step exactly at zero
+    (a touchdown guard at the start of phase 2, tilt = 0) crosses only after leaving zero on
+    the far side: interior points of the step's dense output are probed for that, so a base
+    that lifts and lands again within one step is not missed; if it never left (it was driven
+    into the ground at once) the crossing is at the start, returned as ``(t_old, t_old)``.
+    """
+    up = g.direction >= 0
+    down = g.direction <= 0
+    if (up and a < 0.0 <= b) or (down and a > 0.0 >= b):
+        return t_old, t_new
+    if a != 0.0:
+        return None
+    fired_end = (up and b > 0.0) or (down and b < 0.0)
+    if not fired_end:
+        return None
+    for f in _PROBES:
+        tp = t_old + f * (t_new - t_old)
+        v = g.fn(tp, np.asarray(sol(tp)))
+        if (up and v < 0.0) or (down and v > 0.0):
+            return tp, t_new
+    return t_old, t_old
 
 
 def _select(m_f: float, m_r: float) -> Phase:

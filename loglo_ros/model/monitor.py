@@ -114,6 +114,17 @@ class ModelPlant:
         a3, a4, a5 = solve3(d, (-b[0], tau4 - b[1], tau5 - b[2]))
         return -a3, a4, a5
 
+    def phase2_base_acceleration(self, edge: Phase, tilt: float, q4: float, q5: float,
+                                 w: float, v4: float, v5: float, a4: float, a5: float,
+                                 m_p: float) -> float:
+        """Tilt acceleration (rad/s^2) of the base on ``edge`` with prescribed arm accelerations.
+
+        Row 0 of (1) with no torque on the base joint: D00 a3 = -b0 - D01 a4 - D02 a5, and the
+        tilt acceleration is -a3.
+        """
+        d, b = self._edge_model(edge, m_p).terms((-tilt, q4, q5), (-w, v4, v5), self.g)
+        return (b[0] + d[0][1] * a4 + d[0][2] * a5) / d[0][0]
+
     def phase1_accelerations(self, q4: float, q5: float, v4: float, v5: float, tau4: float,
                              tau5: float, m_p: float) -> tuple[float, float]:
         """(a4, a5) of the arm on the base at rest under torques (N m)."""

@@ -239,7 +239,9 @@ class MonitorNode(ros.Node):
             MonitorState.TIPPING_FRONT: "tipping over the front edge",
             MonitorState.TIPPING_REAR: "tipping over the rear edge",
             MonitorState.OVERTURNED: "overturned",
-            MonitorState.STALE: "no valid input: " + ", ".join(pipe.stale_inputs(mono)),
+            MonitorState.STALE: ("no valid input: " + ", ".join(pipe.stale_inputs(mono))
+                                 if pipe.stale_inputs(mono)
+                                 else "inputs resumed, waiting for the next valid sample"),
         }[state]
         stat.summary(_LEVEL[state], msg)
         total = pipe.drops.total

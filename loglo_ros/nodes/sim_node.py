@@ -25,6 +25,7 @@ number is ever published.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 import time
@@ -36,6 +37,7 @@ from .. import ros
 from ..model.errors import ConfigError, LogloError
 from ..model.hybrid import SimState, Simulator
 from ..model.params import Machine, load_machine
+from ..model.scenario import check_in_limits
 from ..model.stability import Phase
 from ..paths import default_machine_file, scenario_file
 from . import topics as tp
@@ -112,6 +114,9 @@ class SimNode(ros.Node):
             f"machine {path}; slope {math.degrees(self.slope):.2f} deg; start boom "
             f"{math.degrees(self.q4_0):.1f} deg, stick {math.degrees(self.q5_0):.1f} deg, "
             f"payload {self.m_p0:g} kg; {rate:g} Hz, real-time factor {self.rtf:g}")
+        lim = self.machine.limits
+        check_in_limits(self.q4_0, *lim.boom_angle, src_file=None, key="initial_boom_angle")
+        check_in_limits(self.q5_0, *lim.stick_angle, src_file=None, key="initial_stick_angle")
         self.front_x = self.machine.edges.front[0]
         self.rear_x = self.machine.edges.rear[0]
 
@@ -292,17 +297,31 @@ class SimNode(ros.Node):
             self._enter_fault(f"integrator failed at t = {t:.3f} s: "
                               f"{type(exc).__name__}: {exc}")
             return
+        if st.phase in _INVALID_PHASES:
+            # The state where the model stops is published (flagged), with any field the
+            # model leaves undefined there (e.g. the torques) held at its last valid value.
+            self.last_valid = self._patched(st)
+            self._log_events(st)
+            self._enter_fault(f"the model left its validity: {st.phase.value} at "
+                              f"t = {st.t:.3f} s (reset with sim/reset)")
+            return
         if not state_is_finite(st, hydraulics=self.use_hydraulics):
             self._enter_fault(f"non-finite state at t = {t:.3f} s; last valid state kept")
             return
         self.last_valid = st
+        self._log_events(st)
+
+    def _patched(self, st: SimState) -> SimState:
+        fields = _FINITE_FIELDS + (_PRESSURE_FIELDS if self.use_hydraulics else ())
+        bad = {f: getattr(self.last_valid, f) for f in fields
+               if not math.isfinite(float(getattr(st, f)))}
+        return dataclasses.replace(st, **bad) if bad else st
+
+    def _log_events(self, st: SimState) -> None:
         for ev in st.events:
             self.get_logger().info(f"event {ev.kind} at t = {ev.t:.3f} s: "
                                    f"{ev.phase_before.value} -> {ev.phase_after.value}"
                                    + (f" ({ev.detail})" if ev.detail else ""))
-        if st.phase in _INVALID_PHASES:
-            self._enter_fault(f"the model left its validity: {st.phase.value} at "
-                              f"t = {st.t:.3f} s (reset with sim/reset)")
 
     def _enter_fault(self, reason: str) -> None:
         self.fault = reason
@@ -338,10 +357,13 @@ class SimNode(ros.Node):
         self._publish_phase(st.phase.value)
 
     def _imu(self, stamp: Any, st: SimState, tilt_rate: float) -> Any:
-        dt = self.pacer.dt
-        acc = (tilt_rate - self._last_rate) / dt
+        # The model's own tilt acceleration where the Simulator reports it, else a
+        # difference of the rates between ticks.
+        acc = getattr(st, "base_tilt_acc", None)
+        if acc is None:
+            acc = (tilt_rate - self._last_rate) / self.pacer.dt
         self._last_rate = tilt_rate
-        if not math.isfinite(acc):
+        if self.fault is not None or not math.isfinite(acc):
             acc = 0.0
         edge = pivot_x(st.base_tilt, self.front_x, self.rear_x)
         fx, fz = imu_specific_force(base_tilt=st.base_tilt, base_tilt_rate=tilt_rate,

@@ -89,9 +89,14 @@ class TeleopNode(ros.Node):
         return cmd
 
     def stop(self, now: float) -> None:
-        """Return to zero now (quit, EOF, Ctrl-C): one zero command if the arm was moving."""
+        """Return to zero now (quit, EOF, Ctrl-C): one zero command if the arm was moving.
+
+        After a shutdown (Ctrl-C) nothing can be published any more; the simulator's own
+        ``command_timeout`` then brings its command to neutral.
+        """
         self.teleop.input_ended()
-        self.tick(now)
+        if ros.ok():
+            self.tick(now)
 
     # -- parameters --------------------------------------------------------------------------
     def _on_set_parameters(self, params: list[Any]) -> Any:
@@ -139,7 +144,9 @@ def run(node: TeleopNode, reader: KeyReader, *, clock: Callable[[], float] = tim
             echo(f"boom scale {scales[0]:.2f}  stick scale {scales[1]:.2f}")
         if now >= next_tick:
             node.tick(now)
-            next_tick = max(next_tick + period, now)
+            next_tick += period
+            if next_tick <= now:  # fell behind (a stall): restart the rhythm from now
+                next_tick = now + period
         ros.spin_once(node, timeout_sec=0.0)
 
 
@@ -148,16 +155,19 @@ def main(args: list[str] | None = None) -> None:
     ros.init(args=args)
     node = None
     try:
-        node = TeleopNode()
+        try:
+            node = TeleopNode()
+        except (ValueError, TypeError, ros.InvalidParameterTypeException,
+                ros.InvalidParameterValueException) as exc:
+            # a bad parameter: one clear line naming it, no traceback
+            print(f"{NODE_NAME}: {exc}", file=sys.stderr)
+            raise SystemExit(2) from None
         with KeyReader() as reader:
             if reader.is_tty:
                 print(HELP, flush=True)
             run(node, reader, echo=lambda line: print(line, flush=True))
     except (KeyboardInterrupt, ros.ExternalShutdownException):
         pass
-    except ValueError as exc:  # a bad parameter: one clear line, no traceback
-        print(f"{NODE_NAME}: {exc}", file=sys.stderr)
-        raise SystemExit(2) from None
     finally:
         if node is not None:
             node.stop(time.monotonic())

@@ -12,8 +12,8 @@
   rmw_cyclonedds): no other process discovers it or is discovered; static peers ignored.
 
 ``ROS_STATIC_PEERS`` (``;``/``,`` separated) adds unicast peers (LOCALHOST, SUBNET);
-``ROS_LOCALHOST_ONLY=1`` (deprecated) means LOCALHOST. ``CYCLONEDDS_URI``, when set, is appended after our fragment,
-so a user file can refine it (as rmw_cyclonedds does).
+``ROS_LOCALHOST_ONLY=1`` (deprecated) means LOCALHOST. ``CYCLONEDDS_URI``, when set, is
+appended after our fragment, so a user file can refine it (as rmw_cyclonedds does).
 """
 
 from __future__ import annotations

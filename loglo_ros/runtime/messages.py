@@ -19,12 +19,15 @@ This module must not use ``from __future__ import annotations`` (it breaks IDL t
 
 import dataclasses
 import functools
+import os
+import struct
 import threading
 import types as pytypes
 from collections.abc import Callable
 from typing import Any
 
 from cyclonedds.idl import IdlStruct
+from cyclonedds.idl._support import Endianness
 from cyclonedds.idl import types as t
 from cyclonedds.idl._machinery import (
     PlainCdrV2SequenceOfPrimitiveMachine,
@@ -33,6 +36,7 @@ from cyclonedds.idl._machinery import (
 )
 from cyclonedds.idl._main import IdlMeta
 
+from loglo_ros.runtime import codec
 from loglo_ros.runtime.errors import MessageTypeError
 
 _BASE_IDL: dict[str, Any] = {
@@ -61,6 +65,10 @@ _ROSIDL_NAME = {"float32": "float", "float64": "double", "byte": "octet", "char"
 _MSG_DEFAULTS: dict[str, dict[str, Any]] = {
     "geometry_msgs/msg/Quaternion": {"w": 1.0},  # geometry_msgs/msg/Quaternion.msg: float64 w 1
 }
+
+# LOGLO_ROS_CDR=cyclonedds sends every message through Cyclone's Python IDL machines
+# instead of the generated codec (same bytes, slower); for comparisons and debugging.
+_FAST_CDR = os.environ.get("LOGLO_ROS_CDR", "").strip().lower() != "cyclonedds"
 
 _lock = threading.RLock()
 _classes: dict[str, type] = {}
@@ -248,7 +256,64 @@ def _build(typename: str) -> type:
     for cname, ctype, value in consts:
         setattr(cls, cname, bytes((value,)) if ctype == "byte" else value)
     _tune_machines(cls, byte_fields)
+    ser, de = codec.build(typename, fields, cls, _codec_of)
+    cls.__cdr_ser__ = staticmethod(ser)
+    cls.__cdr_de__ = staticmethod(de)
+    if _FAST_CDR:
+        cls.serialize = _fast_serialize
+        cls.deserialize = classmethod(_fast_deserialize)
     return cls
+
+
+def _codec_of(typename: str) -> tuple[Callable, Callable]:
+    cls = get_message(typename)
+    return cls.__cdr_ser__, cls.__cdr_de__
+
+
+_HEADER_LE = b"\x00\x01\x00\x00"
+
+
+def _fast_serialize(self: Any, buffer: Any = None, endianness: Any = None,
+                    use_version_2: bool | None = None) -> bytes:
+    """XCDR1 little endian through the generated codec; other requests go to Cyclone."""
+    if buffer is not None or use_version_2 or (endianness is not None
+                                               and endianness != Endianness.Little):
+        return IdlStruct.serialize(self, buffer=buffer, endianness=endianness,
+                                   use_version_2=use_version_2)
+    out = bytearray()
+    try:
+        type(self).__cdr_ser__(self, out)
+    except (struct.error, TypeError, ValueError, AttributeError, OverflowError) as exc:
+        raise MessageTypeError(
+            f"{type(self).__module__}.{type(self).__name__}: {_which_field(self, exc)}"
+        ) from exc
+    return _HEADER_LE + bytes(out)
+
+
+def _which_field(msg: Any, exc: Exception) -> str:
+    """Name the offending field: Cyclone's machines report the member path when they fail."""
+    try:
+        IdlStruct.serialize(msg, use_version_2=False)
+    except Exception as slow:  # noqa: BLE001 - only used to word the error
+        path, err = [], slow
+        while err is not None:
+            text = str(err)
+            if text.startswith("Failed to encode member "):
+                path.append(text[len("Failed to encode member "):].split(",")[0])
+            last = err
+            err = err.__cause__
+        if path:
+            return f"field {'.'.join(path)}: {last}"
+    return f"a field does not fit its type ({exc})"
+
+
+def _fast_deserialize(cls: type, data: bytes, has_header: bool = True,
+                      use_version_2: bool | None = None) -> Any:
+    """Inverse of :func:`_fast_serialize`; big endian or XCDR2 data goes to Cyclone."""
+    if has_header and use_version_2 is None and bytes(data[:2]) == b"\x00\x01":
+        return cls.__cdr_de__(memoryview(data)[4:], 0)[0]
+    return IdlStruct.deserialize.__func__(cls, data, has_header=has_header,
+                                          use_version_2=use_version_2)
 
 
 def get_message(typename: str) -> type:

@@ -109,7 +109,8 @@ class Peer:
         except subprocess.TimeoutExpired:
             self.proc.kill()
             self.proc.wait(timeout=5)
-            raise AssertionError(f"peer {self.argv[2:]} did not exit within {timeout} s")
+            raise AssertionError(
+                f"peer {self.argv[2:]} did not exit within {timeout} s") from None
 
 
 @contextlib.contextmanager

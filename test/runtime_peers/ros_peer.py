@@ -24,6 +24,7 @@ def _emit(**event: object) -> None:
 def _qos(args: argparse.Namespace) -> rt.QoSProfile:
     return rt.QoSProfile(
         depth=args.depth,
+        history=rt.HistoryPolicy.KEEP_ALL if args.keep_all else rt.HistoryPolicy.KEEP_LAST,
         reliability=(rt.ReliabilityPolicy.BEST_EFFORT if args.best_effort
                      else rt.ReliabilityPolicy.RELIABLE),
         durability=(rt.DurabilityPolicy.TRANSIENT_LOCAL if args.transient_local
@@ -42,7 +43,7 @@ def _fields(msg: object) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser()
-    parser.add_argument("mode", choices=["pub", "sub", "echo"])
+    parser.add_argument("mode", choices=["pub", "sub", "echo", "count"])
     parser.add_argument("--topic", required=True)
     parser.add_argument("--out", default="")
     parser.add_argument("--type", default="sensor_msgs/msg/JointState")
@@ -50,6 +51,7 @@ def main() -> None:
     parser.add_argument("--depth", type=int, default=10)
     parser.add_argument("--best-effort", action="store_true")
     parser.add_argument("--transient-local", action="store_true")
+    parser.add_argument("--keep-all", action="store_true")
     parser.add_argument("--no-wait-match", action="store_true")
     parser.add_argument("--wait-acked", action="store_true")
     parser.add_argument("--node", default="peer")
@@ -91,20 +93,31 @@ def main() -> None:
         else:
             out = node.create_publisher(msg_type, args.out, _qos(args)) if args.out else None
 
+            counted = [0]
+
             def on_msg(msg: object) -> None:
                 if out is not None:
                     out.publish(msg)
+                elif args.mode == "count":
+                    if getattr(msg, "name", None) == ["__report__"]:
+                        _emit(event="count", n=counted[0])
+                        counted[0] = 0
+                    else:
+                        counted[0] += 1
                 else:
                     _emit(event="msg", data=_fields(msg))
 
             sub = node.create_subscription(msg_type, args.topic, on_msg, _qos(args))
             _emit(event="ready", topic=sub.topic_name)
             matched = False
+            executor = rt.SingleThreadedExecutor()
+            executor.add_node(node)
             while not stop.is_set() and time.monotonic() < end:
-                rt.spin_once(node, timeout_sec=0.02)
+                executor.spin_once(timeout_sec=0.02)
                 if not matched and sub.get_publisher_count() >= 1:
                     matched = True
                     _emit(event="matched")
+            executor.shutdown()
     finally:
         node.destroy_node()
         rt.try_shutdown()

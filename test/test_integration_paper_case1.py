@@ -1,0 +1,117 @@
+"""Paper case 1 played live at accelerated time, checked against the offline runner.
+
+sim_node, monitor_node and scenario_player run as separate processes over the embedded
+runtime (simulated time on /clock, twice as fast as the wall clock); this process records
+every topic. The offline run of the same scenario file is the reference.
+
+Tolerance of the margin comparison, stated: on the samples where both runs rest on both
+edges before the tip onset, the live front margin (M_f) and rear margin (-M_r) agree with
+the offline ``moment_front`` / ``-moment_rear`` within 10 kN m (median) and 30 kN m (90th
+percentile), comparing each live sample with the offline values within two publish
+periods before to one after its stamp (the live player applies each command up to a tick
+later than the offline schedule, and the monitor's output is paired with the newest joint
+state received before it). 10 kN m is the moment of the 5000 kg load moved 0.2 m, 5 % of
+the 200 kN m front margin at the start.
+"""
+
+import math
+import os
+import zlib
+
+import numpy as np
+import pytest
+
+from loglo_ros import ros
+from loglo_ros.demo import Recorder, plan, play
+from loglo_ros.model.runner import run_scenario
+from loglo_ros.model.scenario import load_scenario
+from loglo_ros.paths import scenario_file
+
+SPEED = 2.0
+DT = 0.01
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    log_dir = tmp_path_factory.mktemp("case1_logs")
+    domain = 50 + (os.getpid() * 23 + zlib.crc32(b"case1")) % 50
+    ros.init(args=[], domain_id=domain)
+    rec = Recorder(keep_records=False)
+    try:
+        res = play(rec, plan("paper_case1_horizontal", speed=SPEED), domain_id=domain,
+                   log_dir=log_dir, timeout=120.0)
+    finally:
+        rec.destroy_node()
+        ros.try_shutdown()
+    offline = run_scenario(load_scenario(scenario_file("paper_case1_horizontal")), rate=100.0)
+    return rec, res, offline, log_dir
+
+
+def _live_tilt(rec):
+    js = rec.values("/joint_states")
+    return np.array(js.t), np.array([v[0][0] for v in js.v])
+
+
+def _onset_and_recovery(rec):
+    t, tilt = _live_tilt(rec)
+    tipped = np.nonzero(tilt > 1e-6)[0]
+    assert tipped.size, "the live run never tipped"
+    return t[tipped[0]], t[tipped[-1]], t[0]
+
+
+def test_the_live_run_completes_and_tips_over_the_front_edge(runs):
+    rec, res, offline, log_dir = runs
+    assert res.completed and res.exit_codes["scenario_player"] == 0
+    t, tilt = _live_tilt(rec)
+    assert math.degrees(tilt.max()) > 4.0  # the paper's story: about 6 deg, then back
+    assert tilt.min() >= -math.radians(1.0)
+    assert tilt[-1] == 0.0  # back on both edges at the end
+    assert offline.summary["tip_edge"] == "front"
+
+
+def test_warning_goes_true_no_later_than_the_tip_onset_and_clears_after_recovery(runs):
+    rec = runs[0]
+    onset, recovery, t0 = _onset_and_recovery(rec)
+    w = rec.values("/tipover/warning")
+    seq = [(t, v) for t, v in zip(w.t, w.v, strict=True) if math.isfinite(t)]
+    before = [v for t, v in seq if t <= onset]
+    assert before and before[-1] is True, (
+        f"warning not raised by the tip onset at {onset - t0:.2f} s: {seq}")
+    after = [v for t, v in seq if t > recovery]
+    assert False in after, f"warning never cleared after the recovery at {recovery - t0:.2f} s"
+
+
+def test_state_reports_the_front_edge(runs):
+    rec = runs[0]
+    onset, recovery, _ = _onset_and_recovery(rec)
+    st = rec.values("/tipover/state")
+    tipping = [(t, v) for t, v in zip(st.t, st.v, strict=True) if v.startswith("tipping")]
+    assert tipping and tipping[0][1] == "tipping_front"
+    during = [v for t, v in zip(st.t, st.v, strict=True) if onset <= t <= recovery]
+    assert "tipping_front" in during
+
+
+@pytest.mark.parametrize("topic,column,sign", [("/tipover/front_margin", "moment_front", 1.0),
+                                               ("/tipover/rear_margin", "moment_rear", -1.0)])
+def test_margins_agree_with_the_offline_runner_before_the_tip(runs, topic, column, sign):
+    rec, _, offline, _ = runs
+    onset, _, t0 = _onset_and_recovery(rec)
+    cols = offline.columns
+    T = np.asarray(cols["t"], dtype=float)
+    ref = sign * np.asarray(cols[column], dtype=float)
+    stable = np.asarray(cols["phase"]) == "stable"
+    s = rec.values(topic)
+    errs = []
+    for t_abs, v in zip(s.t, s.v, strict=True):
+        t = t_abs - t0
+        if not math.isfinite(t) or t_abs >= onset - 2 * DT or t > T[-1] - DT:
+            continue
+        win = (T >= t - 2 * DT - 1e-9) & (T <= t + DT + 1e-9)
+        if not win.any() or not stable[win].all():
+            continue
+        lo, hi = ref[win].min(), ref[win].max()
+        errs.append(max(0.0, lo - v, v - hi))
+    errs = np.array(errs)
+    assert errs.size > 300, "too few comparable samples"
+    assert np.median(errs) <= 10e3, f"median {np.median(errs):.0f} N m"
+    assert np.percentile(errs, 90) <= 30e3, f"p90 {np.percentile(errs, 90):.0f} N m"

@@ -1,0 +1,112 @@
+"""monitor_node in-process: margins equal the model's, latched state, drops, staleness."""
+
+import math
+import os
+import zlib
+
+import pytest
+
+from loglo_ros import ros
+from loglo_ros.model.monitor import assess
+from loglo_ros.nodes.diagnostics import Level
+from loglo_ros.nodes.monitor_node import MonitorNode
+
+JointState = ros.sensor_msgs.msg.JointState
+Float64 = ros.std_msgs.msg.Float64
+Q4, Q5 = math.radians(50.0), math.radians(-130.0)
+
+
+@pytest.fixture
+def node(request):
+    domain = 50 + (os.getpid() * 11 + zlib.crc32(request.node.name.encode())) % 50
+    ros.init(args=[], domain_id=domain)
+    n = MonitorNode(parameter_overrides=[
+        ros.Parameter("tilt_source", value="joint_states"),
+        ros.Parameter("initial_payload_mass", value=5000.0),
+    ])
+    n.sent = {}
+    for name in ("front", "rear", "warning", "state"):
+        lst = n.sent.setdefault(name, [])
+        getattr(n, f"pub_{name}").publish = lst.append
+    yield n
+    n.destroy_node()
+    ros.try_shutdown()
+
+
+def js(t, q4=Q4, q5=Q5, v=(0.0, 0.0), tilt=0.0):
+    m = JointState(name=["base_tilt", "boom", "stick"], position=[tilt, q4, q5],
+                   velocity=[0.0, v[0], v[1]])
+    m.header.stamp.sec = int(t)
+    m.header.stamp.nanosec = int(round((t - int(t)) * 1e9))
+    return m
+
+
+def test_margins_are_the_model_moments_at_rest(node):
+    for k in range(5):
+        node._on_joint_state(js(100.0 + 0.01 * k))
+    a = assess(node.machine, Q4, Q5, 0.0, 0.0, 0.0, 0.0, payload_mass=5000.0)
+    assert node.sent["front"][-1].data == pytest.approx(a.moment_front, rel=1e-9)
+    assert node.sent["rear"][-1].data == pytest.approx(-a.moment_rear, rel=1e-9)
+    assert node.sent["state"][-1].data == "stable"
+    assert node.sent["warning"][-1].data is False
+
+
+def test_accelerations_enter_the_margin_through_the_filter(node):
+    # Constant boom acceleration of 0.5 rad/s^2: the filtered derivative of the velocities
+    # is exact for it, so the margin is assess() with that acceleration.
+    for k in range(12):
+        t = 0.01 * k
+        node._on_joint_state(js(10.0 + t, q4=Q4 + 0.25 * t * t, v=(0.5 * t, 0.0)))
+    t = 0.11
+    a = assess(node.machine, Q4 + 0.25 * t * t, Q5, 0.5 * t, 0.0, 0.5, 0.0,
+               payload_mass=5000.0)
+    assert node.sent["front"][-1].data == pytest.approx(a.moment_front, rel=1e-6)
+
+
+def test_payload_message_changes_the_margin(node):
+    node._on_payload(Float64(data=0.0))
+    node._on_joint_state(js(1.0))
+    a = assess(node.machine, Q4, Q5, 0.0, 0.0, 0.0, 0.0, payload_mass=0.0)
+    assert node.sent["front"][-1].data == pytest.approx(a.moment_front, rel=1e-9)
+
+
+def test_far_reach_warns_then_tips_front_and_clears_with_hysteresis(node):
+    node._on_joint_state(js(1.00))
+    assert node.pipe.state.value == "stable"
+    node._on_joint_state(js(1.01, q4=0.0, q5=0.0))  # full reach with 5000 kg
+    a = assess(node.machine, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, payload_mass=5000.0)
+    assert a.moment_front < 50000.0
+    assert node.sent["warning"][-1].data is True
+    node._on_joint_state(js(1.02, q4=0.0, q5=0.0, tilt=0.05))
+    assert node.sent["state"][-1].data == "tipping_front"
+    node._on_joint_state(js(1.03))
+    assert node.sent["state"][-1].data == "stable"
+    assert node.sent["warning"][-1].data is False
+
+
+def test_bad_samples_are_dropped_counted_and_warned_in_diagnostics(node):
+    node._on_joint_state(js(1.0))
+    bad = js(1.01)
+    bad.position = [0.0, math.nan, Q5]
+    node._on_joint_state(bad)
+    node._on_joint_state(js(0.5))  # backwards
+    short = js(1.02)
+    short.position = [0.0, Q4]
+    node._on_joint_state(short)
+    st = node.updater.run_tasks()[0]
+    assert st.value("dropped_non_finite") == "1"
+    assert st.value("dropped_time_backwards") == "1"
+    assert st.value("dropped_length_mismatch") == "1"
+    assert st.level is Level.WARN and "3 input samples dropped" in st.message
+    assert st.hardware_id == "cat215b"
+
+
+def test_stale_inputs_fail_closed(node):
+    import time
+
+    node._on_joint_state(js(1.0))
+    assert node.pipe.state.value == "stable"
+    assert node.pipe.refresh(time.monotonic() + 1.0)
+    assert node.pipe.state.value == "stale" and node.pipe.warning
+    st = node.updater.run_tasks()[0]
+    assert st.level is Level.STALE
