@@ -126,7 +126,7 @@ def rates(node: object, js: type, seconds: float, domain: int, targets: list[int
             for k in range(n):
                 if target:  # sleep to the due time (no busy wait: the peer needs the CPU)
                     ahead = t0 + k / target - time.perf_counter()
-                    if ahead > 0.0005:
+                    if ahead > 0.0:
                         time.sleep(ahead)
                 pub.publish(msg)
             sent_in = time.perf_counter() - t0

@@ -173,8 +173,12 @@ def spin_until(node: Any, cond: Any, *, timeout: float, procs: Sequence[NodeProc
 
 
 def private_domain_id() -> int:
-    """A domain id for this run, from the process id (1..99)."""
-    return 1 + os.getpid() % 99
+    """A domain id for this run, from the process id (1..49).
+
+    The tests use 50..99 (nodes) and 100..229 (runtime), so a demo running beside them
+    does not hear them.
+    """
+    return 1 + os.getpid() % 49
 
 
 # ----------------------------------------------------------------------------------------
@@ -463,6 +467,16 @@ def plot(path: Path, rec: Any, t0: float, thresholds: tuple[float, float]) -> No
     ax[1].axhline(thresholds[0] / 1e3, color="tab:orange", ls="--", lw=0.8,
                   label="warning level")
     ax[1].axhline(0.0, color="k", lw=0.5)
+    vals = [v / 1e3 for v in fm.v + rm.v if math.isfinite(v)]
+    if vals:
+        # impacts make short spikes in the differentiated accelerations: scale the axis
+        # to the bulk of the samples (1st to 99th percentile) and the warning level
+        import numpy as np
+
+        lo, hi = np.percentile(vals, [1.0, 99.0])
+        lo, hi = min(lo, 0.0), max(hi, thresholds[0] / 1e3)
+        pad = 0.1 * (hi - lo)
+        ax[1].set_ylim(lo - pad, hi + pad)
     ax[1].set_ylabel("margin (kN m)")
     ax[1].legend(loc="best", fontsize=8)
     wt = [t - t0 for t in w.t if math.isfinite(t)]
@@ -512,11 +526,13 @@ class DemoPlan:
     sim_time: bool
 
 
-def plan(scenario_name: str, *, speed: float, rate: float = 100.0) -> DemoPlan:
+def plan(scenario_name: str, *, speed: float, rate: float = 100.0,
+         monitor: Mapping[str, Any] | None = None) -> DemoPlan:
     """Parameters of sim_node, monitor_node and scenario_player for ``scenario_name``.
 
     The simulator takes the scenario's initial state and starts on the first command; off
     real time (``speed`` != 1) it publishes ``/clock`` and the others follow it.
+    ``monitor`` overrides monitor_node parameters.
     """
     from .model.scenario import load_scenario
     from .nodes.player_core import check_playable
@@ -528,12 +544,13 @@ def plan(scenario_name: str, *, speed: float, rate: float = 100.0) -> DemoPlan:
     sim_time = speed != 1.0
     sim = {"scenario": str(path), "real_time_factor": float(speed),
            "publish_rate_hz": float(rate), "start_on_command": True}
-    monitor = {"machine_file": str(sc.machine_file), "slope": float(sc.slope),
+    mon = {"machine_file": str(sc.machine_file), "slope": float(sc.slope),
                "initial_payload_mass": float(sc.payload_mass),
-               "expected_rate_hz": float(rate), "stale_periods": 5,
+               "expected_rate_hz": float(rate), "stale_periods": 10,
                "accel_filter_window": 0.035, "use_sim_time": sim_time}
+    mon.update(monitor or {})
     player = {"scenario": str(path), "speed": 1.0, "use_sim_time": sim_time}
-    return DemoPlan(sim, monitor, player, sc.duration, sim_time)
+    return DemoPlan(sim, mon, player, sc.duration, sim_time)
 
 
 @dataclass(frozen=True)

@@ -95,3 +95,34 @@ def test_the_real_command_exits_2_without_a_traceback(tmp_path, how):
     assert "Traceback" not in r.stderr
     assert r.stderr.strip().count("\n") == 0
     assert "bogus: unknown key" in r.stderr
+
+
+def test_progress_bar_goes_to_stderr_only_when_asked(tmp_path, capsys):
+    p = tmp_path / "s.yaml"
+    p.write_text(GOOD)
+    assert main(["scenario", "run", str(p), "--out", str(tmp_path / "a"), "--no-plots",
+                 "--quiet"]) == 0
+    quiet = capsys.readouterr()
+    assert quiet.out == "" and quiet.err == ""   # not a terminal: no bar
+    assert main(["scenario", "run", str(p), "--out", str(tmp_path / "b"), "--no-plots",
+                 "--quiet", "--progress"]) == 0
+    shown = capsys.readouterr()
+    assert "100%" in shown.err and "sim s" in shown.err and shown.out == ""
+
+
+def test_a_payload_above_the_machines_limit_is_a_config_error(tmp_path, capsys):
+    p = tmp_path / "s.yaml"
+    p.write_text(GOOD.replace("hydraulics: false", "hydraulics: true")
+                 + "payload:\n  - {t: 0.2, mass: 90000}\n")
+    assert main(["scenario", "run", str(p), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "payload[0].mass" in err and "max_mass" in err
+
+
+def test_a_load_the_hydraulics_cannot_hold_is_a_config_error(tmp_path, capsys):
+    p = tmp_path / "s.yaml"
+    p.write_text("duration: 1.0\ninitial: {boom_angle_deg: 0.0, stick_angle_deg: 0.0, "
+                 "payload_mass: 8000.0}\n")
+    assert main(["scenario", "run", str(p), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "initial: the initial pose cannot be held" in err and "relief" in err

@@ -147,3 +147,16 @@ def test_events_do_not_depend_on_the_output_rate(runs, tmp_path):
     assert sb["run"]["output_rate_hz"] == 30.0
     assert sa["tip_onset_time_s"] == pytest.approx(sb["tip_onset_time_s"], abs=1e-6)
     assert sa["recovery_time_s"] == pytest.approx(sb["recovery_time_s"], abs=1e-6)
+
+
+def test_case2_without_the_drop_overturns():
+    import dataclasses
+
+    from loglo_ros.model.runner import run_scenario
+    from loglo_ros.model.scenario import load_scenario
+    from loglo_ros.paths import scenario_file
+
+    sc = dataclasses.replace(load_scenario(scenario_file("paper_case2_slope")), triggers=())
+    s = run_scenario(sc, rate=10.0).summary
+    assert s["final_phase"] == "overturned" and s["overturned"]
+    assert s["tip_edge"] == "front"

@@ -67,14 +67,14 @@ def test_two_namespaced_machines_do_not_cross_talk(two):
             a.moment_front, rel=1e-3, abs=200.0)
         pos = r.values(f"/{ns}/joint_states").v[-1][0]
         assert pos[1:] == pytest.approx([q4, q5], abs=1e-3)
-    # a boom command to m1 moves m1 only
+    # a boom command to m1 (+1 for 1.5 s) moves m1 only
     pub = recs["m1"].create_publisher(Float64, tp.BOOM_COMMAND, tp.qos_for(ros, tp.BOOM_COMMAND))
     # subscribers: m1's simulator and m1's recorder (nothing of m2)
     _spin_all(recs.values(), lambda: pub.get_subscription_count() == 2, 10.0,
               "m1's simulator on /m1/boom/valve_command")
     b1 = recs["m1"].values("/m1/joint_states").v[-1][0][1]
     b2 = recs["m2"].values("/m2/joint_states").v[-1][0][1]
-    end = time.monotonic() + 1.0
+    end = time.monotonic() + 1.5
     while time.monotonic() < end:
         pub.publish(Float64(data=1.0))
         for r in recs.values():

@@ -29,6 +29,9 @@ from loglo_ros.paths import scenario_file
 
 SPEED = 2.0
 DT = 0.01
+# Staleness is tested on its own (test_integration_monitor_node.py); here a simulator
+# stalled by a busy machine for a few ticks must not count as a warning.
+LENIENT = {"stale_periods": 25}
 
 
 @pytest.fixture(scope="module")
@@ -38,8 +41,8 @@ def runs(tmp_path_factory):
     ros.init(args=[], domain_id=domain)
     rec = Recorder(keep_records=False)
     try:
-        res = play(rec, plan("paper_case1_horizontal", speed=SPEED), domain_id=domain,
-                   log_dir=log_dir, timeout=120.0)
+        res = play(rec, plan("paper_case1_horizontal", speed=SPEED, monitor=LENIENT),
+                   domain_id=domain, log_dir=log_dir, timeout=120.0)
     finally:
         rec.destroy_node()
         ros.try_shutdown()

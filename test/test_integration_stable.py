@@ -14,6 +14,10 @@ import pytest
 from loglo_ros import ros
 from loglo_ros.demo import Recorder, plan, play
 
+# Staleness is tested on its own (test_integration_monitor_node.py); here a simulator
+# stalled by a busy machine for a few ticks must not count as a warning.
+LENIENT = {"stale_periods": 25}
+
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
@@ -22,7 +26,7 @@ def run(tmp_path_factory):
     ros.init(args=[], domain_id=domain)
     rec = Recorder(keep_records=False)
     try:
-        res = play(rec, plan("stable_pick_and_place", speed=2.0), domain_id=domain,
+        res = play(rec, plan("stable_pick_and_place", speed=2.0, monitor=LENIENT), domain_id=domain,
                    log_dir=log_dir, timeout=90.0)
     finally:
         rec.destroy_node()

@@ -260,3 +260,79 @@ def test_the_story_does_not_depend_on_the_solver(machine, case1_states, method):
     assert kinds == [e.kind for e in ref.events]
     assert sim.events[0].t == pytest.approx(ref.events[0].t, abs=1e-4)
     assert sim.events[-1].t == pytest.approx(ref.events[-1].t, abs=1e-3)
+
+
+def test_the_torque_shortcut_equals_the_full_hydraulic_right_hand_side(machine):
+    from loglo_ros.model import hybrid
+    from loglo_ros.model.hydraulics import derivatives
+
+    sim = Simulator(machine, boom_angle=D(40), stick_angle=D(-110))
+    rng = np.random.default_rng(11)
+    for _ in range(50):
+        y = np.zeros(12)
+        y[hybrid.Q4], y[hybrid.Q5] = rng.uniform(-0.6, 1.25), rng.uniform(-2.3, 0.1)
+        y[hybrid.V4], y[hybrid.V5] = rng.normal(0.0, 0.5, 2)
+        y[hybrid.PBI:hybrid.SS + 1] = [rng.uniform(2e5, 2.6e7), rng.uniform(2e5, 2.6e7),
+                                       rng.uniform(-1, 1), rng.uniform(2e5, 2.6e7),
+                                       rng.uniform(2e5, 2.6e7), rng.uniform(-1, 1)]
+        full = derivatives(machine.hydraulics, y[1], y[2], y[4], y[5], y[6:12].tolist(),
+                           0.3, -0.2)
+        short = hybrid._torques(sim._ctx, y.tolist())
+        assert short == pytest.approx(full[6:8], rel=1e-12, abs=1e-9)
+
+
+def test_an_input_change_undoes_what_the_solver_did_ahead_of_now(machine, case1_states):
+    ref, _ = case1_states
+    onset = next(e for e in ref.events if e.kind == "tip_onset").t
+    fired = next(e for e in ref.events if e.kind == "trigger").t
+    sim = _kinematic_case1(machine)
+    sim.advance_to(onset - 1e-4)
+    sim.advance_to(fired - 1e-4)
+    # the solver's last step has already passed the trigger (it runs ahead of now)
+    assert any(e.kind == "trigger" and e.t > sim.t for e in sim.events)
+    sim.set_payload(4990.0)   # cut at now: events and triggers past now must be undone
+    assert all(e.t <= sim.t for e in sim.events)
+    s = sim.advance_to(20.0)
+    times = [e.t for e in sim.events]
+    assert times == sorted(times)
+    assert sum(1 for e in sim.events if e.kind == "trigger") == 1
+    assert s.phase is Phase.STABLE
+
+
+def test_a_trigger_on_the_moment_and_time_fires_when_both_hold(machine):
+    sim = _kinematic_case1(machine, retract=False)
+    sim.add_trigger(Trigger("late_and_low", (Condition("t", "above", 3.0),
+                                             Condition("moment_front", "below", 1.5e5)),
+                            payload_mass=1000.0))
+    states = _run(sim, 8.0, 50.0)
+    ev = [e for e in sim.events if e.kind == "trigger"]
+    assert len(ev) == 1
+    k = next(i for i, s in enumerate(states) if s.t >= ev[0].t)
+    # at the firing time both conditions hold, just before one of them did not
+    assert ev[0].t > 3.0
+    before = [s for s in states if s.t < ev[0].t and s.t > 3.0]
+    assert all(s.moment_front >= 1.5e5 for s in before)
+    assert states[k].payload_mass == 1000.0 and states[k - 1].payload_mass == 5000.0
+
+
+def test_pivot_reaction_at_rest_carries_the_weight(machine):
+    plant = ModelPlant(machine, D(-20))
+    for edge in (Phase.TIP_FRONT, Phase.TIP_REAR):
+        rx, ry = plant.pivot_reaction(edge, 0.0, D(20), D(-60), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                                      3000.0)
+        mt = machine.base.mass + machine.boom.mass + machine.stick.mass + 3000.0
+        assert ry == pytest.approx(mt * 9.81 * math.cos(D(-20)), rel=1e-12)
+        assert rx == pytest.approx(mt * 9.81 * math.sin(D(-20)), rel=1e-12)
+
+
+def test_the_pivot_edge_lifting_too_is_reported_as_both_lift(machine):
+    # a tipping base whose arm is then thrown down much faster than gravity: the arm pulls
+    # the base off its last edge, which the model does not describe
+    sim = Simulator(machine, boom_angle=0.0, stick_angle=0.0, payload_mass=8000.0,
+                    hydraulics=False)
+    sim.add_trigger(Trigger("throw", (Condition("base_tilt", "above", D(1.0)),),
+                            arm={"boom": MoveTo(-0.6, 0.12)}))
+    s = sim.advance_to(5.0)
+    kinds = [e.kind for e in sim.events]
+    assert kinds[-1] == "both_lift" and s.phase is Phase.BOTH_LIFT
+    assert "overturn" not in kinds

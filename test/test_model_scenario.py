@@ -163,3 +163,26 @@ def test_machine_path_is_relative_to_the_scenario(tmp_path):
         load_scenario(_write(tmp_path, MINIMAL + "machine: other.yaml\n"))
     assert ei.value.key == "machine"
     assert str(tmp_path / "other.yaml") in ei.value.rule
+
+
+def test_a_file_that_is_not_utf8_is_a_config_error(tmp_path):
+    p = tmp_path / "latin1.yaml"
+    p.write_bytes(MINIMAL.encode() + b"name: caf\xe9\n")
+    with pytest.raises(ConfigError, match="not UTF-8") as ei:
+        load_scenario(p)
+    assert ei.value.file == str(p)
+
+
+def test_nesting_too_deep_is_a_config_error(tmp_path):
+    p = tmp_path / "deep.yaml"
+    p.write_text("a: " + "[" * 3000 + "]" * 3000 + "\n")
+    with pytest.raises(ConfigError) as ei:
+        load_scenario(p)
+    assert ei.value.file == str(p)
+
+
+def test_the_initial_angle_keys_are_remembered_as_written(tmp_path):
+    sc = load_scenario(_write(tmp_path, MINIMAL.replace("stick_angle_deg: -90.0",
+                                                        "stick_angle: -1.5")))
+    assert sc.written["initial.boom_angle"] == ("initial.boom_angle_deg", 3)
+    assert sc.written["initial.stick_angle"] == ("initial.stick_angle", 4)

@@ -110,3 +110,51 @@ def test_stale_inputs_fail_closed(node):
     assert node.pipe.state.value == "stale" and node.pipe.warning
     st = node.updater.run_tasks()[0]
     assert st.level is Level.STALE
+
+
+def test_markers_place_the_centre_of_gravity_in_base_footprint(node):
+    node._on_joint_state(js(1.0))
+    out = node.pipe.last
+    arr = node.markers(out)
+    cg, edges, arrow = arr.markers
+    cx, cy = out.assessment.centre_of_gravity
+    d3 = node.machine.d3
+    assert (cg.pose.position.x, cg.pose.position.y, cg.pose.position.z) == pytest.approx(
+        (cx, 0.0, cy + d3))
+    assert cg.header.frame_id == "base_footprint"
+    front_x = node.machine.edges.front[0]
+    assert edges.points[0].x == pytest.approx(front_x) and edges.points[0].z == pytest.approx(
+        node.machine.edges.front[1] + d3)
+    fx, fy = out.assessment.net_force
+    assert fy < 0.0 and arrow.points[1].z < arrow.points[0].z  # net force points down
+
+
+def test_imu_tilt_source_reads_the_simulators_imu(request):
+    from loglo_ros.nodes.sim_node import SimNode
+
+    domain = 50 + (os.getpid() * 3 + zlib.crc32(request.node.name.encode())) % 50
+    ros.init(args=[], domain_id=domain)
+    try:
+        slope = math.radians(-20.0)
+        sim = SimNode(parameter_overrides=[ros.Parameter("slope", value=slope),
+                                           ros.Parameter("initial_payload_mass", value=0.0)])
+        mon = MonitorNode(parameter_overrides=[ros.Parameter("tilt_source", value="imu"),
+                                               ros.Parameter("slope", value=slope)])
+        import dataclasses
+
+        st = dataclasses.replace(sim.last_valid, base_tilt=0.1, base_tilt_rate=0.3)
+        imu = sim._imu(ros.builtin_interfaces.msg.Time(sec=5, nanosec=0), st, 0.3)
+        assert mon.pipe.on_imu(imu, None, 0.0) is None
+        assert mon.pipe.tilt == pytest.approx(0.1, abs=1e-12)
+        # at rest on the slope the accelerometer reads g: the base-normal and the downhill
+        # components
+        st0 = dataclasses.replace(sim.last_valid, base_tilt=0.0, base_tilt_rate=0.0)
+        sim._last_rate = 0.0
+        imu0 = sim._imu(ros.builtin_interfaces.msg.Time(sec=6, nanosec=0), st0, 0.0)
+        a = imu0.linear_acceleration
+        assert math.hypot(a.x, a.z) == pytest.approx(9.81, rel=1e-6)
+        assert a.x == pytest.approx(9.81 * math.sin(slope), rel=1e-6)
+        sim.destroy_node()
+        mon.destroy_node()
+    finally:
+        ros.try_shutdown()

@@ -1,7 +1,7 @@
 """Domain ids and discovery range: isolation between domains, LOCALHOST default, OFF."""
 
 import pytest
-from runtime_peers.harness import peer, spin_until, unique_domain, unique_topic
+from runtime_peers.harness import peer, release, spin_until, unique_domain, unique_topic
 
 from loglo_ros import runtime as rt
 from loglo_ros.runtime.discovery import (
@@ -26,10 +26,11 @@ def test_different_domain_ids_hear_nothing_of_each_other() -> None:
         node_b = rt.Node("b", context=ctx_b)
         got_a: list = []
         got_b: list = []
-        node_a.create_subscription(js, topic, got_a.append, 10)
+        sub_a = node_a.create_subscription(js, topic, got_a.append, 10)
         sub_b = node_b.create_subscription(js, topic, got_b.append, 10)
-        with peer("ros_peer.py", "pub", "--topic", topic, "--count", "3",
+        with peer("ros_peer.py", "pub", "--topic", topic, "--count", "3", "--wait-go",
                   domain=domain_a) as p:
+            release(p, node_a, sub_a)
             p.expect("done")
             spin_until(node_a, lambda: len(got_a) >= 3, 15, "domain A's samples")
             for _ in range(10):
@@ -53,14 +54,15 @@ def test_discovery_range_off_is_not_discovered_from_localhost() -> None:
     try:
         node = rt.Node("watcher")
         got: list = []
-        node.create_subscription(rt.get_message("sensor_msgs/msg/JointState"), topic,
-                                 got.append, 10)
+        sub = node.create_subscription(rt.get_message("sensor_msgs/msg/JointState"), topic,
+                                       got.append, 10)
         with peer("ros_peer.py", "pub", "--topic", topic, "--count", "50", "--tag", "off",
                   "--no-wait-match", "--period", "0.01", domain=domain,
                   env={"ROS_AUTOMATIC_DISCOVERY_RANGE": "OFF"}) as hidden, \
                 peer("ros_peer.py", "pub", "--topic", topic, "--count", "3", "--tag", "on",
-                     domain=domain) as control:
+                     "--wait-go", domain=domain) as control:
             hidden.expect("ready")
+            release(control, node, sub)
             control.expect("done")
             spin_until(node, lambda: len(got) >= 3, 15, "the LOCALHOST control's samples")
             hidden.expect("done")

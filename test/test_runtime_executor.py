@@ -5,7 +5,14 @@ import threading
 import time
 
 import pytest
-from runtime_peers.harness import peer, runtime, spin_until, unique_domain, unique_topic
+from runtime_peers.harness import (
+    peer,
+    runtime,
+    spin_until,
+    unique_domain,
+    unique_topic,
+    wait_until,
+)
 
 from loglo_ros.runtime import ExternalShutdownException, SingleThreadedExecutor
 
@@ -109,11 +116,55 @@ def test_an_executor_runs_several_nodes(rt) -> None:
     b.destroy_node()
 
 
-def test_sigint_raises_keyboard_interrupt_in_spin_and_shuts_down() -> None:
+@pytest.mark.parametrize(("sig", "expected"), [
+    (signal.SIGINT, "KeyboardInterrupt"), (signal.SIGTERM, "ExternalShutdownException")])
+def test_signals_end_spin_as_in_rclpy_and_shut_down(sig: int, expected: str) -> None:
     domain = unique_domain()
     with peer("spin_until_sigint.py", domain=domain) as p:
         p.expect("spinning")
-        p.proc.send_signal(signal.SIGINT)
+        p.proc.send_signal(sig)
         result = p.expect("stopped")
-    assert result["exception"] == "KeyboardInterrupt"
+        assert p.close() == 0
+    assert result["exception"] == expected
     assert result["ok_after"] is False
+
+
+def test_timer_schedule_has_no_drift_and_skips_missed_periods() -> None:
+    from loglo_ros.runtime.clock import ROSClock
+    from loglo_ros.runtime.entities import Timer
+
+    clock = ROSClock()
+    clock._set_ros_time_override(1_000)
+    timer = Timer(None, 100, clock, wake=lambda: None)
+    assert not timer.is_ready() and timer.time_until_next_call() == 100
+    clock._set_ros_time_override(1_130)  # 30 ns late
+    assert timer.is_ready()
+    timer._mark_called()
+    assert timer.time_until_next_call() == 70  # next at 1200, not 1230: no drift
+    clock._set_ros_time_override(1_450)  # 1200, 1300, 1400 missed
+    timer._mark_called()
+    assert timer.time_until_next_call() == 50  # next at 1500
+
+
+def test_destroyed_subscription_gets_no_more_callbacks_and_graph_forgets_it(rt) -> None:
+    node = rt.Node("d")
+    js = rt.get_message("sensor_msgs/msg/JointState")
+    topic = unique_topic("gone")
+    pub = node.create_publisher(js, topic, 10)
+    got: list = []
+    sub = node.create_subscription(js, topic, got.append, 10)
+    spin_until(node, lambda: pub.get_subscription_count() == 1, 10, "the match")
+    pub.publish(js())
+    spin_until(node, lambda: len(got) == 1, 10, "the first sample")
+    assert node.count_subscribers(topic) == 1 and node.count_publishers(topic) == 1
+    assert node.destroy_subscription(sub) is True
+    assert node.destroy_subscription(sub) is False
+    spin_until(node, lambda: pub.get_subscription_count() == 0, 10, "the unmatch")
+    pub.publish(js())
+    for _ in range(5):
+        rt.spin_once(node, timeout_sec=0.02)
+    assert len(got) == 1
+    wait_until(lambda: node.count_subscribers(topic) == 0, 10, "the graph to drop the reader")
+    node.destroy_publisher(pub)
+    wait_until(lambda: node.count_publishers(topic) == 0, 10, "the graph to drop the writer")
+    node.destroy_node()

@@ -1,7 +1,14 @@
 """Names: namespaces, expansion, remapping (topics, ``__ns``, ``__node``), ``--ros-args``."""
 
 import pytest
-from runtime_peers.harness import peer, runtime, spin_until, unique_domain, unique_topic
+from runtime_peers.harness import (
+    peer,
+    release,
+    runtime,
+    spin_until,
+    unique_domain,
+    unique_topic,
+)
 
 from loglo_ros.runtime import remove_ros_args
 from loglo_ros.runtime.arguments import parse_ros_args
@@ -59,10 +66,12 @@ def test_remapped_topic_is_what_goes_on_the_wire() -> None:
     with runtime(domain) as rt:
         node = rt.Node("listener", cli_args=["--ros-args", "-r", f"input:=/{topic}"])
         got: list = []
-        node.create_subscription(rt.get_message("sensor_msgs/msg/JointState"), "input",
-                                 got.append, 10)
-        with peer("ros_peer.py", "pub", "--topic", f"/{topic}", "--count", "1",
+        sub = node.create_subscription(rt.get_message("sensor_msgs/msg/JointState"), "input",
+                                       got.append, 10)
+        assert sub.topic_name == f"/{topic}"
+        with peer("ros_peer.py", "pub", "--topic", f"/{topic}", "--count", "1", "--wait-go",
                   domain=domain) as p:
+            release(p, node, sub)
             p.expect("done")
             spin_until(node, lambda: len(got) == 1, 15, "the remapped topic's sample")
         node.destroy_node()

@@ -165,7 +165,12 @@ def test_undeclared_read_only_uninitialised_and_range_rules(rt) -> None:
     [out] = node.set_parameters([Parameter("ratio", value=1.5)])
     assert not out.successful and "out of range" in out.reason
     with pytest.raises(ValueError, match="NOT_SET"):
-        node.declare_parameter("nothing", None)
+        node.declare_parameter("nothing", None, ParameterDescriptor())
+    with pytest.warns(UserWarning, match="deprecated"):
+        loose = node.declare_parameter("loose")  # rclpy: name only -> dynamic typing
+    assert loose.type_ is Parameter.Type.NOT_SET and node.get_parameter("loose").value is None
+    [changed] = node.set_parameters([Parameter("loose", value="now a string")])
+    assert changed.successful
     node.destroy_node()
 
 

@@ -1,7 +1,14 @@
 """QoS matching and history between processes, as ROS 2 documents it for DDS."""
 
 import pytest
-from runtime_peers.harness import peer, runtime, spin_until, unique_domain, unique_topic
+from runtime_peers.harness import (
+    peer,
+    release,
+    runtime,
+    spin_until,
+    unique_domain,
+    unique_topic,
+)
 
 from loglo_ros.runtime.qos import (
     DurabilityPolicy,
@@ -26,9 +33,11 @@ def test_best_effort_reader_receives_from_reliable_writer() -> None:
     with runtime(domain) as rt:
         node = rt.Node("be")
         got: list = []
-        node.create_subscription(rt.get_message("sensor_msgs/msg/JointState"), topic,
-                                 got.append, qos_profile_sensor_data)
-        with peer("ros_peer.py", "pub", "--topic", topic, "--count", "3", domain=domain) as p:
+        sub = node.create_subscription(rt.get_message("sensor_msgs/msg/JointState"), topic,
+                                       got.append, qos_profile_sensor_data)
+        with peer("ros_peer.py", "pub", "--topic", topic, "--count", "3", "--wait-go",
+                  domain=domain) as p:
+            release(p, node, sub)
             p.expect("done")
             spin_until(node, lambda: len(got) >= 1, 15, "a sample on the best-effort reader")
         assert {m.position[0] for m in got} <= {0.0, 1.0, 2.0}
@@ -44,9 +53,11 @@ def test_reliable_reader_does_not_match_best_effort_writer() -> None:
         reliable: list = []
         best_effort: list = []
         rel_sub = node.create_subscription(js_type, topic, reliable.append, 10)
-        node.create_subscription(js_type, topic, best_effort.append, qos_profile_sensor_data)
+        be_sub = node.create_subscription(js_type, topic, best_effort.append,
+                                          qos_profile_sensor_data)
         with peer("ros_peer.py", "pub", "--topic", topic, "--count", "5", "--best-effort",
-                  domain=domain) as p:
+                  "--wait-go", domain=domain) as p:
+            release(p, node, be_sub)
             p.expect("done")
             spin_until(node, lambda: len(best_effort) >= 1, 15,
                        "the best-effort control reader to receive")
@@ -92,8 +103,8 @@ def test_reader_history_depth_keeps_only_the_newest_samples() -> None:
         sub = node.create_subscription(rt.get_message("sensor_msgs/msg/JointState"), topic,
                                        got.append, 5)
         with peer("ros_peer.py", "pub", "--topic", topic, "--count", "20", "--depth", "20",
-                  "--wait-acked", domain=domain) as p:
-            assert sub is not None
+                  "--wait-acked", "--wait-go", domain=domain) as p:
+            release(p, node, sub)
             acked = p.expect("acked")
             assert acked["ok"] is True
             spin_until(node, lambda: len(got) >= 5, 15, "5 samples from the reader history")

@@ -36,8 +36,8 @@ from __future__ import annotations
 
 import copy
 import math
-from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
 from typing import Any, Protocol
 
 import numpy as np
@@ -45,16 +45,20 @@ from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 from scipy.optimize import brentq
 
 from .errors import IntegrationError
+from .hydraulics import actuator_torques as hyd_torques
 from .hydraulics import derivatives as hyd_derivatives
-from .scenario import MoveTo, Quintic, Schedule, Trigger, quintic_move
-from .stability import Phase
+from .scenario import Quintic, Schedule, Trigger, quintic_move
+from .stability import Phase, select_phase
 
 __all__ = [
+    "CSV_FIELDS",
     "HybridEvent",
+    "ImpactOutcome",
     "Plant",
     "SimState",
     "Simulator",
     "Tolerances",
+    "arm_state",
     "guard_overturn",
     "guard_tip_front",
     "guard_tip_rear",
@@ -62,6 +66,7 @@ __all__ = [
     "mode_energy",
     "reset_impact",
     "reset_tip_onset",
+    "resting_moments",
     "rhs_stable",
     "rhs_tipping",
 ]
@@ -137,6 +142,11 @@ class Plant(Protocol):
 
     def tipping_angle(self, edge: Phase, q4: float, q5: float, m_p: float) -> float:
         """Tilt magnitude (rad, > 0 if stable at rest) where the total CG passes the edge."""
+
+    def pivot_reaction(self, edge: Phase, tilt: float, q4: float, q5: float, w: float,
+                       v4: float, v5: float, wd: float, a4: float, a5: float, m_p: float
+                       ) -> tuple[float, float]:
+        """Ground reaction (N, along and normal to the ground) at the pivot edge in phase 2."""
 
     def impact(self, edge: Phase, q4: float, q5: float, w: float, v4: float, v5: float,
                m_p: float, *, arm_locked: bool) -> ImpactOutcome:
@@ -292,6 +302,14 @@ def _hyd_rates(ctx: _Context, inp: Inputs, t: float, y: Sequence[float]
     return hyd_derivatives(ctx.hyd, y[Q4], y[Q5], y[V4], y[V5], y[PBI:SS + 1], ub, us)
 
 
+def _torques(ctx: _Context, y: Sequence[float]) -> tuple[float, float]:
+    """Actuator torques (N m) of eq. (16) from the pressures in ``y`` alone.
+
+    Cheaper than the full hydraulic right-hand side, and equal to its torques (tested).
+    """
+    return hyd_torques(ctx.hyd, y[Q4], y[Q5], y[V4], y[V5], y[PBI:SS + 1])
+
+
 def _solve2(d11: float, d12: float, d22: float, r1: float, r2: float) -> tuple[float, float]:
     det = d11 * d22 - d12 * d12
     return (d22 * r1 - d12 * r2) / det, (d11 * r2 - d12 * r1) / det
@@ -358,10 +376,10 @@ def stable_accelerations(ctx: _Context, inp: Inputs, t: float, y: Sequence[float
         q4, q5, v4, v5, a4, a5 = _kinematic_arm(inp, t)
         d11, d12, d22, b1, b2 = ctx.plant.phase1(q4, q5, v4, v5, inp.payload_mass)
         return a4, a5, d11 * a4 + d12 * a5 + b1, d12 * a4 + d22 * a5 + b2
-    h = _hyd_rates(ctx, inp, t, y)
+    tau4, tau5 = _torques(ctx, y)
     d11, d12, d22, b1, b2 = ctx.plant.phase1(y[Q4], y[Q5], y[V4], y[V5], inp.payload_mass)
-    a4, a5 = _solve2(d11, d12, d22, h[6] - b1, h[7] - b2)
-    return a4, a5, h[6], h[7]
+    a4, a5 = _solve2(d11, d12, d22, tau4 - b1, tau5 - b2)
+    return a4, a5, tau4, tau5
 
 
 # -- guards (named scalar functions; the crossing direction is their attribute) ------------
@@ -423,6 +441,33 @@ def guard_overturn(edge: Phase, ctx: _Context, inp: Inputs, t: float, y: Sequenc
     return tilt - theta
 
 
+def tipping_accelerations(edge: Phase, ctx: _Context, inp: Inputs, t: float,
+                          y: Sequence[float]) -> tuple[float, float, float]:
+    """(tilt acc, a4, a5) in rad/s^2 of the phase-2 dynamics at (t, y)."""
+    x = y.tolist() if isinstance(y, np.ndarray) else list(y)
+    if ctx.hyd is None:
+        q4, q5, v4, v5, a4, a5 = _kinematic_arm(inp, t)
+        wd = ctx.plant.phase2_base_acceleration(edge, x[TILT], q4, q5, x[W], v4, v5, a4, a5,
+                                                inp.payload_mass)
+        return wd, a4, a5
+    tau4, tau5 = _torques(ctx, x)
+    return ctx.plant.phase2_accelerations(edge, x[TILT], x[Q4], x[Q5], x[W], x[V4], x[V5],
+                                          tau4, tau5, inp.payload_mass)
+
+
+def guard_pivot_lift(edge: Phase, ctx: _Context, inp: Inputs, t: float, y: Sequence[float]
+                     ) -> float:
+    """Phase 2 -> BOTH_LIFT when the ground's normal reaction at the pivot edge (N) falls to 0.
+
+    Crossing downward: the arm then pulls the base off its last edge, which the model does not
+    describe (the phase-2 counterpart of M_f < 0 < M_r in phase 1).
+    """
+    q4, q5, v4, v5 = arm_state(ctx, inp, t, y)
+    wd, a4, a5 = tipping_accelerations(edge, ctx, inp, t, y)
+    return ctx.plant.pivot_reaction(edge, y[TILT], q4, q5, y[W], v4, v5, wd, a4, a5,
+                                    inp.payload_mass)[1]
+
+
 # -- reset maps -----------------------------------------------------------------------------
 def reset_tip_onset(y: np.ndarray) -> np.ndarray:
     """Phase 1 -> 2: the base starts to turn at tilt 0 with rate 0; arm state continuous."""
@@ -467,7 +512,7 @@ class _Guard:
     name: str
     fn: Callable[[float, np.ndarray], float]
     direction: int
-    kind: str                      # "tip", "touchdown", "overturn", "trigger"
+    kind: str                      # "tip", "touchdown", "overturn", "lift", "trigger"
     trigger: Trigger | None = None
 
 
@@ -539,7 +584,10 @@ class Simulator:
         self._timed_payload: list[tuple[float, float]] = []
         self._triggers: list[Trigger] = []
         self._fired: set[str] = set()
-        self._cmd_sched: dict[str, Schedule] = {}
+        # what the solver consumed ahead of the observed time, to undo on a cut
+        self._fired_log: list[tuple[float, Trigger]] = []
+        self._payload_log: list[tuple[float, float]] = []
+        self._consumed_breaks: list[float] = []
         self._events: list[HybridEvent] = []
         self._reported = 0
         self.nfev = 0
@@ -573,30 +621,27 @@ class Simulator:
         A change restarts the integration at the current time (an input discontinuity);
         setting the same values again costs nothing.
         """
-        inp = self._inp
+        inp = self._current_piece(self._t).inp
         new = inp
         if boom is not None:
             b = min(1.0, max(-1.0, float(boom)))
             if not (isinstance(inp.boom_command, Schedule) and inp.boom_command.times ==
                     (0.0,) and inp.boom_command.values == (b,)):
                 new = replace(new, boom_command=Schedule.constant(b))
-                self._cmd_sched.pop("boom", None)
         if stick is not None:
             s = min(1.0, max(-1.0, float(stick)))
             if not (isinstance(inp.stick_command, Schedule) and inp.stick_command.times ==
                     (0.0,) and inp.stick_command.values == (s,)):
                 new = replace(new, stick_command=Schedule.constant(s))
-                self._cmd_sched.pop("stick", None)
         if new is not inp:
             self._change_inputs(new)
 
     def set_command_schedule(self, circuit: str, schedule: Schedule) -> None:
         """Drive ``circuit`` ("boom" or "stick") by ``schedule`` (absolute times, s)."""
         self._check_circuit(circuit)
-        self._cmd_sched[circuit] = schedule
         key = "boom_command" if circuit == "boom" else "stick_command"
         self._add_breaks(schedule.breakpoints())
-        self._change_inputs(replace(self._inp, **{key: schedule}))
+        self._change_inputs(replace(self._current_piece(self._t).inp, **{key: schedule}))
 
     def set_joint_trajectory(self, joint: str, profile: JointProfile) -> None:
         """Kinematic mode: ``joint`` ("boom" or "stick") follows ``profile`` (rad, absolute times).
@@ -608,18 +653,20 @@ class Simulator:
             raise ValueError("joint trajectories need hydraulics=False")
         key = "boom_joint" if joint == "boom" else "stick_joint"
         self._add_breaks(profile.breakpoints())
-        self._change_inputs(replace(self._inp, **{key: profile}))
+        self._change_inputs(replace(self._current_piece(self._t).inp, **{key: profile}))
 
     def set_payload(self, mass: float) -> None:
         """Pick (mass > current) or drop a payload (kg) at the current time."""
         m = float(mass)
         if m < 0.0:
             raise ValueError(f"payload mass must be >= 0 kg, got {m}")
-        if m != self._inp.payload_mass:
+        inp = self._current_piece(self._t).inp
+        if m != inp.payload_mass:
+            self._rollback_after(self._t)
             ph = self.phase
             self._record("payload", self._t, ph, ph, self._y, self._y,
-                         detail=f"{self._inp.payload_mass:g} kg -> {m:g} kg")
-            self._change_inputs(replace(self._inp, payload_mass=m))
+                         detail=f"{inp.payload_mass:g} kg -> {m:g} kg")
+            self._change_inputs(replace(inp, payload_mass=m))
 
     def add_payload_event(self, t: float, mass: float) -> None:
         """Set the payload to ``mass`` (kg) at time ``t`` (s, not in the past)."""
@@ -661,7 +708,9 @@ class Simulator:
         other._fired = set(self._fired)
         other._timed_payload = list(self._timed_payload)
         other._breaks = list(self._breaks)
-        other._cmd_sched = dict(self._cmd_sched)
+        other._fired_log = list(self._fired_log)
+        other._payload_log = list(self._payload_log)
+        other._consumed_breaks = list(self._consumed_breaks)
         other._y = self._y.copy()
         other._pieces = [copy.copy(p) for p in self._pieces]
         other._restart_here()
@@ -702,16 +751,38 @@ class Simulator:
                 return p
         return self._pieces[0]
 
+    def _rollback_after(self, t: float) -> None:
+        """Forget what the solver did past the observed time ``t`` (it is about to be redone).
+
+        The solver runs up to one step ahead of the last ``advance_to``; events, fired
+        triggers, timed payloads and breakpoints it consumed after ``t`` are restored.
+        """
+        self._events = [e for e in self._events if e.t <= t]
+        for _tf, trig in [x for x in self._fired_log if x[0] > t]:
+            self._fired.discard(trig.name)
+            self._triggers.append(trig)
+        self._fired_log = [x for x in self._fired_log if x[0] <= t]
+        back = [x for x in self._payload_log if x[0] > t]
+        if back:
+            self._timed_payload = sorted(self._timed_payload + back)
+            self._payload_log = [x for x in self._payload_log if x[0] <= t]
+        redo = [b for b in self._consumed_breaks if b > t]
+        if redo:
+            self._breaks = sorted(set(self._breaks) | set(redo))
+            self._consumed_breaks = [b for b in self._consumed_breaks if b <= t]
+
     def _change_inputs(self, inp: Inputs) -> None:
         """New inputs from the current (observed) time on: cut the solution there."""
         piece = self._current_piece(self._t)
         y = piece.y(self._t).copy()
+        self._rollback_after(self._t)
         self._inp = inp
         self._begin_segment(self._t, y, piece.phase, check_entry=True)
 
     def _restart_here(self) -> None:
         piece = self._current_piece(self._t)
-        self._inp = piece.inp if self._pieces else self._inp
+        self._rollback_after(self._t)
+        self._inp = piece.inp
         self._begin_segment(self._t, piece.y(self._t).copy(), piece.phase, check_entry=True)
 
     def _sync_kinematic(self, t: float, y: np.ndarray) -> np.ndarray:
@@ -741,6 +812,7 @@ class Simulator:
         for tb in list(self._breaks):
             if tb <= t:
                 self._breaks.remove(tb)
+                self._consumed_breaks.append(tb)
         t_bound = self._breaks[0] if self._breaks else t + 1.0e6
         fun = _rhs(phase, self._ctx, self._inp)
         counted = self._counting(fun)
@@ -795,6 +867,8 @@ class Simulator:
                              -1 if edge is Phase.TIP_FRONT else +1, "touchdown"))
             gs.append(_Guard("overturn", lambda t, y: guard_overturn(edge, ctx, inp, t, y),
                              +1, "overturn"))
+            gs.append(_Guard("pivot_lift",
+                             lambda t, y: guard_pivot_lift(edge, ctx, inp, t, y), -1, "lift"))
         for trig in self._triggers:
             if trig.after is not None and trig.after not in self._fired:
                 continue
@@ -868,10 +942,11 @@ class Simulator:
     def _at_break(self, t: float, y: np.ndarray) -> None:
         """A scheduled input jump (command breakpoint or timed payload) at ``t``."""
         while self._breaks and self._breaks[0] <= t + 1e-12:
-            self._breaks.pop(0)
+            self._consumed_breaks.append(self._breaks.pop(0))
         inp = self._inp
         while self._timed_payload and self._timed_payload[0][0] <= t + 1e-12:
-            _, m = self._timed_payload.pop(0)
+            tp, m = self._timed_payload.pop(0)
+            self._payload_log.append((tp, m))
             if m != inp.payload_mass:
                 self._record("payload", t, self._phase, self._phase, y, y,
                              detail=f"{inp.payload_mass:g} kg -> {m:g} kg")
@@ -917,6 +992,11 @@ class Simulator:
                          detail=f"over the {_edge_name(phase)} edge")
             self._begin_segment(te, ye, Phase.OVERTURNED, check_entry=False)
             return
+        if g.kind == "lift":
+            self._record("both_lift", te, phase, Phase.BOTH_LIFT, ye, ye,
+                         detail=f"the {_edge_name(phase)} edge leaves the ground too")
+            self._begin_segment(te, ye, Phase.BOTH_LIFT, check_entry=False)
+            return
         # touchdown: impact
         z, out = reset_impact(self._ctx, self._inp, phase, te, ye)
         self._record("impact", te, phase, out.phase_after, ye, z,
@@ -932,11 +1012,11 @@ class Simulator:
         """
         self._triggers = [x for x in self._triggers if x is not trig]
         self._fired.add(trig.name)
+        self._fired_log.append((t, trig))
         inp = self._inp
         y = self._sync_kinematic(t, y.copy())
         for circuit, sched in trig.commands.items():
             s = sched.shifted(t)
-            self._cmd_sched[circuit] = s
             self._add_breaks(s.breakpoints())
             inp = replace(inp, **{f"{circuit}_command": s})
         if trig.arm:
@@ -979,24 +1059,26 @@ class Simulator:
         y[Q4], y[Q5], y[V4], y[V5] = q4, q5, v4, v5
         acc_base = 0.0
         if piece.phase in (Phase.TIP_FRONT, Phase.TIP_REAR):
-            dy = rhs_tipping(piece.phase, ctx, inp, t, y)
-            a4, a5 = dy[V4], dy[V5]
-            acc_base = float(dy[W])
             if ctx.hyd is None:
+                dy = rhs_tipping(piece.phase, ctx, inp, t, y)
+                a4, a5 = dy[V4], dy[V5]
+                acc_base = float(dy[W])
                 D, b = ctx.plant.phase2(piece.phase, y[TILT], q4, q5, y[W], v4, v5,
                                         inp.payload_mass)
                 acc = np.array([dy[W], a4, a5])
                 tau = D @ acc + b
                 tau4, tau5 = float(tau[1]), float(tau[2])
             else:
-                tau4, tau5 = _hyd_rates(ctx, inp, t, y)[6:8]
+                tau4, tau5 = _torques(ctx, y.tolist())
+                acc_base, a4, a5 = ctx.plant.phase2_accelerations(
+                    piece.phase, y[TILT], q4, q5, y[W], v4, v5, tau4, tau5, inp.payload_mass)
         elif piece.phase is Phase.STABLE:
             a4, a5, tau4, tau5 = stable_accelerations(ctx, inp, t, y)
         else:
             a4 = a5 = 0.0
             tau4 = tau5 = math.nan
             if ctx.hyd is not None:
-                tau4, tau5 = _hyd_rates(ctx, inp, t, y)[6:8]
+                tau4, tau5 = _torques(ctx, y.tolist())
         m = measures_at(ctx.plant, y[TILT], q4, q5, v4, v5, a4, a5, inp.payload_mass)
         ub, us = inp.commands(t)
         if ctx.hyd is not None:
@@ -1049,8 +1131,6 @@ def _crossing(g: _Guard, a: float, b: float, t_old: float, t_new: float,
 
 
 def _select(m_f: float, m_r: float) -> Phase:
-    from .stability import select_phase
-
     return select_phase(m_f, m_r)
 
 
@@ -1060,18 +1140,3 @@ def _edge_name(phase: Phase) -> str:
 
 def _other(phase: Phase) -> Phase:
     return Phase.TIP_REAR if phase is Phase.TIP_FRONT else Phase.TIP_FRONT
-
-
-def run_schedule(sim: Simulator, times: Sequence[float],
-                 callback: Callable[[SimState], None] | None = None) -> list[SimState]:
-    """Advance ``sim`` through ``times`` (s, increasing) and collect the states."""
-    out = []
-    for t in times:
-        s = sim.advance_to(t)
-        out.append(s)
-        if callback is not None:
-            callback(s)
-    return out
-
-
-_ = (field, Mapping, MoveTo)  # re-exported types used in annotations elsewhere

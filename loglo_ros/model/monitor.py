@@ -279,6 +279,33 @@ class ModelPlant:
             fy += ms[p] * ay
         return mt, (cx, cy), (fx, fy)
 
+    def pivot_reaction(self, edge: Phase, tilt: float, q4: float, q5: float, w: float,
+                       v4: float, v5: float, wd: float, a4: float, a5: float, m_p: float
+                       ) -> tuple[float, float]:
+        """Ground reaction (N) at the pivot edge of a base turning on ``edge``.
+
+        Newton for the whole machine: R = sum m_i (a_i - g), with a_i the centre-of-mass
+        accelerations from the rates (w, v4, v5) and accelerations (wd, a4, a5) of
+        (tilt, q4, q5). Components along the ground line (x) and normal to it (y, > 0 pushing
+        up); with the other edge in the air this is the whole ground reaction.
+        """
+        model = self._edge_model(edge, m_p)
+        pts, cs, acc = model._pose((-tilt, q4, q5), (-w, v4, v5))  # noqa: SLF001
+        alphas = (-wd, a4, a5)
+        gx, gy = self.g
+        rx = ry = 0.0
+        for p in range(3):
+            ax, ay = acc[p]
+            cx, cy = cs[p]
+            for j in range(p + 1):
+                al = alphas[j]
+                ax -= al * (cy - pts[j][1])
+                ay += al * (cx - pts[j][0])
+            m = model.masses[p]
+            rx += m * (ax - gx)
+            ry += m * (ay - gy)
+        return rx, ry
+
     def edges_ground(self, tilt: float) -> tuple[tuple[float, float], tuple[float, float]]:
         """(front, rear) edge points in the ground frame with the base at ``tilt``."""
         f, r = self.edge[Phase.TIP_FRONT], self.edge[Phase.TIP_REAR]

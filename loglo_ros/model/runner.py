@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from .errors import ConfigError, ModelValidityError
 from .hybrid import CSV_FIELDS, HybridEvent, SimState, Simulator, Tolerances
 from .scenario import Scenario, check_in_limits
 from .stability import Phase
@@ -90,13 +91,26 @@ def build_simulator(scenario: Scenario, machine: Any | None = None, *,
     if machine is None:
         machine = load_machine(scenario.machine_file)
     lim = machine.limits
-    check_in_limits(scenario.boom_angle, *lim.boom_angle, src_file=scenario.file,
-                    key="initial.boom_angle")
-    check_in_limits(scenario.stick_angle, *lim.stick_angle, src_file=scenario.file,
-                    key="initial.stick_angle")
-    sim = Simulator(machine, slope=scenario.slope, boom_angle=scenario.boom_angle,
-                    stick_angle=scenario.stick_angle, payload_mass=scenario.payload_mass,
-                    hydraulics=scenario.hydraulics, tolerances=tolerances)
+    for name, value, (lo, hi) in (("boom_angle", scenario.boom_angle, lim.boom_angle),
+                                  ("stick_angle", scenario.stick_angle, lim.stick_angle)):
+        key, line = scenario.written.get(f"initial.{name}", (f"initial.{name}", None))
+        check_in_limits(value, lo, hi, src_file=scenario.file, key=key, line=line)
+    limit = machine.payload.max_mass
+    masses = [("initial.payload_mass", scenario.payload_mass)]
+    masses += [(f"payload[{i}].mass", e.mass) for i, e in enumerate(scenario.payload_events)]
+    masses += [(f"triggers[{i}].payload_mass", tr.payload_mass)
+               for i, tr in enumerate(scenario.triggers) if tr.payload_mass is not None]
+    for key, m in masses:
+        if m > limit:
+            raise ConfigError(f"must be <= the machine's payload.max_mass {limit:g} kg, got "
+                              f"{m:g}", file=scenario.file, key=key)
+    try:
+        sim = Simulator(machine, slope=scenario.slope, boom_angle=scenario.boom_angle,
+                        stick_angle=scenario.stick_angle, payload_mass=scenario.payload_mass,
+                        hydraulics=scenario.hydraulics, tolerances=tolerances)
+    except ModelValidityError as exc:
+        raise ConfigError(f"the initial pose cannot be held: {exc}", file=scenario.file,
+                          key="initial") from exc
     for circuit, sched in scenario.commands.items():
         sim.set_command_schedule(circuit, sched)
     for joint, sched in scenario.arm.items():

@@ -270,6 +270,8 @@ class Scenario:
     arm: Mapping[str, Schedule]
     payload_events: tuple[PayloadEvent, ...]
     triggers: tuple[Trigger, ...]
+    #: where the initial angles were written: logical key -> (key as written, line)
+    written: Mapping[str, tuple[str, int | None]] = field(default_factory=dict)
 
 
 # ----------------------------------------------------------------------------------------
@@ -281,8 +283,18 @@ _TOP_OPTIONAL = ("name", "description", "machine", "slope", "slope_deg", "hydrau
 
 
 def load_scenario(path: str | Path) -> Scenario:
-    """Read and validate a scenario file; raises :class:`ConfigError` (file, key, line)."""
-    data, src = load_yaml(path)
+    """Read and validate a scenario file; raises :class:`ConfigError` (file, key, line).
+
+    Any file gives either a scenario or a ConfigError: bytes that are not UTF-8 and nesting
+    too deep for the YAML parser are reported as such.
+    """
+    try:
+        data, src = load_yaml(path)
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"not UTF-8 text (byte {exc.start}: {exc.reason})",
+                          file=str(path)) from None
+    except RecursionError:
+        raise ConfigError("nesting too deep to parse", file=str(path)) from None
     return scenario_from_mapping(data, src, base_dir=Path(path).resolve().parent,
                                  default_name=Path(path).stem)
 
@@ -307,6 +319,10 @@ def scenario_from_mapping(data: Any, src: Source, *, base_dir: Path | None = Non
     payload = src.number(init, "initial", "payload_mass", default=0.0, minimum=0.0,
                          maximum=1.0e5)
 
+    written = {}
+    for joint in ("boom_angle", "stick_angle"):
+        k = f"initial.{joint}_deg" if f"{joint}_deg" in init else f"initial.{joint}"
+        written[f"initial.{joint}"] = (k, src.line(k))
     commands = _schedules(top.get("commands"), src, "commands", kind="command")
     arm = _schedules(top.get("arm"), src, "arm", kind="angle")
     if hydraulics and arm:
@@ -321,7 +337,7 @@ def scenario_from_mapping(data: Any, src: Source, *, base_dir: Path | None = Non
                     machine_file=machine_file, duration=duration, slope=slope,
                     hydraulics=hydraulics, boom_angle=boom, stick_angle=stick,
                     payload_mass=payload, commands=commands, arm=arm,
-                    payload_events=events, triggers=triggers)
+                    payload_events=events, triggers=triggers, written=written)
 
 
 def _machine_file(top: Mapping[str, Any], src: Source, base_dir: Path | None) -> Path:
@@ -527,7 +543,7 @@ def _join(key: str, name: str) -> str:
 
 
 def check_in_limits(value: float, lo: float, hi: float, *, src_file: str | None,
-                    key: str) -> None:
+                    key: str, line: int | None = None) -> None:
     """Raise a :class:`ConfigError` when an initial joint angle is outside the joint limits.
 
     Called by the runner, which knows the machine.
@@ -535,7 +551,7 @@ def check_in_limits(value: float, lo: float, hi: float, *, src_file: str | None,
     if not (lo <= value <= hi):
         raise ConfigError(f"must be within the joint limits [{math.degrees(lo):g}, "
                           f"{math.degrees(hi):g}] deg, got {math.degrees(value):g} deg",
-                          file=src_file, key=key)
+                          file=src_file, key=key, line=line)
 
 
 __all__: Sequence[str] = (

@@ -184,8 +184,8 @@ def _flatten(prefix: str, node: Any, out: dict[str, Any], where: str) -> None:
 def _file_entries(path: Path) -> list[tuple[str, dict[str, Any]]]:
     """(node name pattern, flat parameters) pairs of a ROS 2 parameters file, in file order."""
     try:
-        data = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as exc:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError, RecursionError, ValueError) as exc:
         raise RosArgumentError(f"{path}: cannot read parameters file: {exc}") from None
     if data is None:
         return []

@@ -35,7 +35,7 @@ from loglo_ros.runtime.qos import DurabilityPolicy, QoSProfile, to_dds_qos
 
 _live_contexts: weakref.WeakSet[Context] = weakref.WeakSet()
 _sigint_lock = threading.Lock()
-_previous_sigint: Any = None
+_previous: dict[int, Any] = {}
 _sigint_installed = False
 
 
@@ -49,24 +49,31 @@ def delete_entity(entity: Any) -> None:
         pass
 
 
-def _sigint_handler(signum: int, frame: Any) -> None:
-    """Do what rclpy does on SIGINT: shut the contexts down, then raise KeyboardInterrupt."""
+def _signal_handler(signum: int, frame: Any) -> None:
+    """Do what rclpy's handlers do: shut the contexts down, then chain to the old handler.
+
+    For SIGINT the old handler is normally Python's, which raises KeyboardInterrupt in the
+    main thread; for SIGTERM there is normally none, so a spin ends with
+    ExternalShutdownException and the program's ``finally`` blocks run.
+    """
     for ctx in list(_live_contexts):
         ctx._mark_shutdown()
-    prev = _previous_sigint
+    prev = _previous.get(signum)
     if callable(prev):
         prev(signum, frame)
-    else:
+    elif signum == signal.SIGINT:
         raise KeyboardInterrupt
 
 
 def _install_sigint() -> None:
-    global _previous_sigint, _sigint_installed
+    """Install the SIGINT and SIGTERM handlers once (main thread only, as Python requires)."""
+    global _sigint_installed
     with _sigint_lock:
         if _sigint_installed or threading.current_thread() is not threading.main_thread():
             return
-        _previous_sigint = signal.getsignal(signal.SIGINT)
-        signal.signal(signal.SIGINT, _sigint_handler)
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            _previous[sig] = signal.getsignal(sig)
+            signal.signal(sig, _signal_handler)
         _sigint_installed = True
 
 

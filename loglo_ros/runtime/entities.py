@@ -7,7 +7,8 @@ import time
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
-from cyclonedds.core import InstanceState, ReadCondition, SampleState, ViewState
+from cyclonedds._clayer import ddspy_take
+from cyclonedds.core import DDSException, InstanceState, ReadCondition, SampleState, ViewState
 from cyclonedds.pub import DataWriter
 from cyclonedds.sub import DataReader
 
@@ -91,18 +92,39 @@ class Subscription:
         self._reader: DataReader | None = reader
         self.read_condition: ReadCondition | None = ReadCondition(reader, _MASK)
         self._batch = max(1, min(qos_profile.depth or 64, 256))
+        self.dropped = 0  # samples that did not decode
 
     @property
     def topic(self) -> str:
         return self.topic_name
 
     def take_batch(self) -> list[Any]:
-        """Take the waiting samples (up to the history depth), dropping invalid ones."""
+        """Take the waiting samples (up to the history depth), decoding each on its own.
+
+        A sample that does not decode (truncated CDR, a string that is not UTF-8, which a
+        C++ node can send) is dropped with a throttled error naming the topic, so data from
+        the network never raises out of ``spin``; invalid (dispose) samples are skipped.
+        """
         reader = self._reader
         if reader is None:
             return []
-        samples = reader.take(N=self._batch)
-        return [s for s in samples if s.sample_info.valid_data]
+        taken = ddspy_take(reader._ref, _MASK, self._batch)
+        if isinstance(taken, int):
+            raise DDSException(taken, f"while taking samples on {self.topic_name!r}")
+        out = []
+        decode = self.msg_type.deserialize
+        for data, info in taken:
+            if not info.valid_data:
+                continue
+            try:
+                out.append(decode(data))
+            except Exception as exc:  # noqa: BLE001 - any bytes can come off the wire
+                self.dropped += 1
+                self._node.get_logger().error(
+                    f"dropped a malformed {self.msg_type.__name__} sample on "
+                    f"{self.topic_name} ({self.dropped} so far): {type(exc).__name__}: {exc}",
+                    throttle_duration_sec=5.0)
+        return out
 
     def get_publisher_count(self) -> int:
         if self._reader is None:

@@ -19,6 +19,7 @@ from typing import Any
 from cyclonedds.core import GuardCondition, WaitSet
 
 from loglo_ros.runtime.context import Context, delete_entity, get_default_context
+from loglo_ros.runtime.entities import Timer
 from loglo_ros.runtime.errors import ExternalShutdownException, NotInitializedError
 
 WAIT_SLICE_NS = 100_000_000
@@ -37,7 +38,8 @@ class SingleThreadedExecutor:
         self._nodes: list[Any] = []
         self._attached: dict[int, Any] = {}
         self._versions: dict[int, int] = {}
-        self._ready: deque[tuple[Any, Callable[[], None]]] = deque()
+        # (node, subscription or timer, job): jobs wait for their node to be in the executor
+        self._ready: deque[tuple[Any, Any, Callable[[], None]]] = deque()
         self._lock = threading.Lock()
         self._spinning = False
         self._is_shutdown = False
@@ -108,13 +110,13 @@ class SingleThreadedExecutor:
         for node in list(self._nodes):
             for timer in node.timers:
                 if timer.is_ready():
-                    self._ready.append((node, _timer_job(timer)))
+                    self._ready.append((node, timer, _timer_job(timer)))
             for sub in node.subscriptions:
                 rc = sub.read_condition
                 if rc is None or not rc.triggered:
                     continue
                 for msg in sub.take_batch():
-                    self._ready.append((node, _sub_job(sub, msg)))
+                    self._ready.append((node, sub, _sub_job(sub, msg)))
 
     def _wait(self, timeout_ns: int | None) -> None:
         try:
@@ -157,15 +159,17 @@ class SingleThreadedExecutor:
                 self._versions = current
 
     def _has_ready(self) -> bool:
-        return any(node in self._nodes for node, _ in self._ready)
+        return any(node in self._nodes for node, _, _ in self._ready)
 
     def _pop_ready(self) -> Callable[[], None] | None:
         """The oldest job of a node still in this executor (others stay queued)."""
         for _ in range(len(self._ready)):
-            node, job = self._ready.popleft()
+            node, owner, job = self._ready.popleft()
             if node in self._nodes:
                 return job
-            self._ready.append((node, job))
+            if getattr(owner, "read_condition", True) is not None and not (
+                    isinstance(owner, Timer) and owner.is_canceled()):
+                self._ready.append((node, owner, job))  # kept for when the node is back
         return None
 
     def spin_once(self, timeout_sec: float | None = None) -> None:

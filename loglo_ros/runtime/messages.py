@@ -27,7 +27,6 @@ from collections.abc import Callable
 from typing import Any
 
 from cyclonedds.idl import IdlStruct
-from cyclonedds.idl._support import Endianness
 from cyclonedds.idl import types as t
 from cyclonedds.idl._machinery import (
     PlainCdrV2SequenceOfPrimitiveMachine,
@@ -35,6 +34,7 @@ from cyclonedds.idl._machinery import (
     StructMachine,
 )
 from cyclonedds.idl._main import IdlMeta
+from cyclonedds.idl._support import Endianness
 
 from loglo_ros.runtime import codec
 from loglo_ros.runtime.errors import MessageTypeError

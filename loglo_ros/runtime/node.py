@@ -261,7 +261,10 @@ class Node:
     # -- parameters ------------------------------------------------------------------------
     def declare_parameter(self, name: str, value: Any = None,
                           descriptor: Any = None, ignore_override: bool = False) -> Parameter:
-        args: tuple = (name, value, descriptor or ParameterDescriptor())
+        # rclpy: a bare name (no value, no descriptor) takes the deprecated, dynamically
+        # typed path; with a descriptor, a None value must come with dynamic typing
+        args: tuple = (name,) if value is None and descriptor is None else (
+            name, value, descriptor if descriptor is not None else ParameterDescriptor())
         return self._parameters.declare([args], ignore_override=ignore_override)[0]
 
     def declare_parameters(self, namespace: str, parameters: Sequence[tuple],

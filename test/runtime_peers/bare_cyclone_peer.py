@@ -4,9 +4,11 @@ It plays what a ROS 2 node over rmw_cyclonedds_cpp puts on the wire: topic ``rt/
 type ``sensor_msgs::msg::dds_::JointState_``, XCDR1, reliable / volatile / keep-last 10,
 with its own localhost-only Cyclone configuration. Modes:
 
-- ``pub TOPIC N``: wait for a reader, write N JointState samples (position = [i]).
+- ``pub TOPIC N``: wait for a reader and a ``go`` line on stdin, write N JointState samples
+  (position = [i]).
 - ``sub TOPIC``: print every JointState received and, once, the matched writer's
-  topic name, type name and QoS as seen through discovery.
+  topic name, type name and QoS as seen through discovery; with ``raw`` as a third
+  argument, print each sample's serialized bytes as they came off the wire instead.
 
 Events are JSON lines on stdout; the peer exits when stdin closes.
 """
@@ -18,7 +20,8 @@ import threading
 import time
 from dataclasses import dataclass, field
 
-from cyclonedds.core import Qos
+from cyclonedds._clayer import ddspy_take
+from cyclonedds.core import InstanceState, Qos, SampleState, ViewState
 from cyclonedds.domain import Domain, DomainParticipant
 from cyclonedds.idl import IdlStruct
 from cyclonedds.idl.types import float64, int32, sequence, uint32
@@ -67,7 +70,15 @@ def main() -> None:
     mode, topic_name = sys.argv[1], sys.argv[2]
     domain_id = int(os.environ.get("ROS_DOMAIN_ID", "0"))
     stop = threading.Event()
-    threading.Thread(target=lambda: (sys.stdin.read(), stop.set()), daemon=True).start()
+    go = threading.Event()
+
+    def watch() -> None:
+        for line in sys.stdin:
+            if line.strip() == "go":
+                go.set()
+        stop.set()
+
+    threading.Thread(target=watch, daemon=True).start()
     domain = Domain(domain_id, LOCALHOST)
     participant = DomainParticipant(domain_id)
     topic = Topic(participant, "rt" + topic_name, JointState)
@@ -84,6 +95,10 @@ def main() -> None:
                 return
             time.sleep(0.005)  # polling a match with a deadline
         emit(event="matched")
+        while not go.is_set():  # the test says go once its reader has matched us
+            if stop.is_set() or time.monotonic() > end:
+                return
+            time.sleep(0.005)  # polling with a deadline
         for i in range(count):
             writer.write(JointState(header=Header(stamp=Time(sec=i, nanosec=7), frame_id="base"),
                                     name=[f"j{i}"], position=[float(i)], velocity=[0.5],
@@ -101,6 +116,13 @@ def main() -> None:
                     emit(event="writer", topic=ep.topic_name, type=ep.type_name,
                          qos=[str(p) for p in ep.qos])
                     reported = True
+            if len(sys.argv) > 3 and sys.argv[3] == "raw":
+                mask = SampleState.Any | ViewState.Any | InstanceState.Any
+                for data, info in ddspy_take(reader._ref, mask, 64):
+                    if info.valid_data:
+                        emit(event="raw", hex=bytes(data).hex())
+                time.sleep(0.002)  # polling interval of the read loop
+                continue
             for s in reader.take(N=64):
                 emit(event="msg", data={"name": s.name, "position": s.position,
                                         "frame_id": s.header.frame_id,

@@ -77,6 +77,12 @@ class Peer:
         for line in self.proc.stderr:
             self._stderr.append(line)
 
+    def send(self, line: str) -> None:
+        """Write one line to the peer's stdin (e.g. ``go``)."""
+        assert self.proc.stdin is not None
+        self.proc.stdin.write(line + "\n")
+        self.proc.stdin.flush()
+
     def stderr(self) -> str:
         return "".join(self._stderr)
 
@@ -137,6 +143,14 @@ def runtime(domain: int, args: list[str] | None = None) -> Iterator[object]:
         rt.try_shutdown()
         if old is not None:
             os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = old
+
+
+def release(p: Peer, node: object, *subs: object, timeout: float = 15.0) -> None:
+    """Let a ``--wait-go`` publisher peer write once both ends of every ``subs`` matched."""
+    p.expect("matched", timeout)
+    spin_until(node, lambda: all(s.get_publisher_count() >= 1 for s in subs), timeout,
+               "our subscriptions to match the peer's writer")
+    p.send("go")
 
 
 def spin_until(node: object, predicate: Callable[[], bool], timeout: float, what: str) -> None:

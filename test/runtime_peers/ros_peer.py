@@ -4,7 +4,10 @@ Usage: ``ros_peer.py MODE --topic T [--type pkg/msg/T] [--count N] [--depth D]
 [--best-effort] [--transient-local] [--node NAME] [--out TOPIC] [-- ros args]``.
 Every line on stdout is JSON: ``{"event": "ready"}``, ``{"event": "matched"}``,
 ``{"event": "msg", "data": ...}``, ``{"event": "done"}``. The peer stops when its stdin
-closes (the test owns the lifetime) or after ``--lifetime`` seconds.
+closes (the test owns the lifetime) or after ``--lifetime`` seconds; with ``--wait-go`` a
+publisher writes only after a ``go`` line on stdin, which the test sends once the reader
+side has matched too (a sample written before the reader knows the writer is not
+delivered to a volatile reader).
 """
 
 import argparse
@@ -31,8 +34,10 @@ def _qos(args: argparse.Namespace) -> rt.QoSProfile:
                     else rt.DurabilityPolicy.VOLATILE))
 
 
-def _watch_stdin(stop: threading.Event) -> None:
-    sys.stdin.read()
+def _watch_stdin(stop: threading.Event, go: threading.Event) -> None:
+    for line in sys.stdin:
+        if line.strip() == "go":
+            go.set()
     stop.set()
 
 
@@ -54,6 +59,8 @@ def main() -> None:
     parser.add_argument("--keep-all", action="store_true")
     parser.add_argument("--no-wait-match", action="store_true")
     parser.add_argument("--wait-acked", action="store_true")
+    parser.add_argument("--wait-go", action="store_true",
+                        help="publish only after a 'go' line on stdin (the reader matched)")
     parser.add_argument("--node", default="peer")
     parser.add_argument("--tag", default="j")
     parser.add_argument("--period", type=float, default=0.0)
@@ -62,7 +69,8 @@ def main() -> None:
     args = parser.parse_args(argv)
     rt.init(args=sys.argv)
     stop = threading.Event()
-    threading.Thread(target=_watch_stdin, args=(stop,), daemon=True).start()
+    go = threading.Event()
+    threading.Thread(target=_watch_stdin, args=(stop, go), daemon=True).start()
     msg_type = rt.get_message(args.type)
     node = rt.Node(args.node)
     end = time.monotonic() + args.lifetime
@@ -75,6 +83,10 @@ def main() -> None:
                     return
                 rt.spin_once(node, timeout_sec=0.01)
             _emit(event="matched")
+            while args.wait_go and not go.is_set():
+                if stop.is_set() or time.monotonic() > end:
+                    return
+                rt.spin_once(node, timeout_sec=0.01)
             for i in range(args.count):
                 msg = msg_type()
                 if args.period:

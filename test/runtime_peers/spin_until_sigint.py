@@ -1,4 +1,4 @@
-"""Spin a node (Jazzy ``main`` shape) until SIGINT; report what ended the spin."""
+"""Spin a node (Jazzy ``main`` shape) until a signal; report what ended the spin."""
 
 import json
 import sys
@@ -14,10 +14,11 @@ def main() -> None:
     def tick() -> None:
         if not reported:
             reported.append(1)
+            timer.cancel()  # from here on the executor only waits
             sys.stdout.write(json.dumps({"event": "spinning"}) + "\n")
             sys.stdout.flush()
 
-    node.create_timer(0.01, tick)
+    timer = node.create_timer(0.01, tick)
     caught = "none"
     try:
         rt.spin(node)

@@ -1,0 +1,73 @@
+"""The demo's pure parts: parameter text, the run plan, the MCAP writer."""
+
+import math
+
+import pytest
+
+from loglo_ros import ros
+from loglo_ros.demo import Record, plan, ros_param, write_mcap
+from loglo_ros.model.errors import ConfigError
+
+
+@pytest.mark.parametrize("value,text", [(1.0, "1.0"), (2, "2"), (True, "true"),
+                                        (False, "false"), ("", "''"), ("a/b", "a/b"),
+                                        ([0.0, 10.0, 0.5], "[0.0,10.0,0.5]"),
+                                        (1e-9, "1e-09")])
+def test_ros_param_text_keeps_the_type(value, text):
+    assert ros_param(value) == text
+
+
+def test_ros_param_refuses_non_finite():
+    with pytest.raises(ValueError, match="finite"):
+        ros_param(math.nan)
+
+
+def test_plan_follows_the_clock_off_real_time_and_starts_the_sim_on_command():
+    p = plan("paper_case1_horizontal", speed=2.0, monitor={"stale_periods": 7})
+    assert p.sim["real_time_factor"] == 2.0 and p.sim["start_on_command"] is True
+    assert p.sim_time and p.monitor["use_sim_time"] and p.player["use_sim_time"]
+    assert p.player["speed"] == 1.0  # the simulator's clock carries the speed
+    assert p.monitor["initial_payload_mass"] == 5000.0 and p.monitor["stale_periods"] == 7
+    assert p.duration == 20.0
+    q = plan("stable_pick_and_place", speed=1.0)
+    assert not q.sim_time and not q.player["use_sim_time"]
+
+
+def test_plan_refuses_a_kinematic_scenario(tmp_path):
+    f = tmp_path / "kin.yaml"
+    f.write_text("duration: 2.0\nhydraulics: false\ninitial: {boom_angle: 0.5, "
+                 "stick_angle: -1.0}\narm:\n  boom: {points: [[0.0, 0.5], [1.0, 0.3]]}\n")
+    with pytest.raises(ConfigError, match="joint trajectories"):
+        plan(str(f), speed=1.0)
+
+
+def test_mcap_round_trip_decodes_with_mcap_ros2_and_rosbags(tmp_path):
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    from rosbags.typesys import Stores, get_typestore
+
+    js = ros.sensor_msgs.msg.JointState(name=["base_tilt", "boom", "stick"],
+                                        position=[0.0, 0.5, -1.0], velocity=[0.0, 0.1, 0.2])
+    js.header.stamp.sec = 7
+    diag = ros.diagnostic_msgs.msg.DiagnosticArray(status=[
+        ros.diagnostic_msgs.msg.DiagnosticStatus(level=ros.diagnostic_msgs.msg.
+                                                 DiagnosticStatus.WARN, name="n: t",
+                                                 hardware_id="hw")])
+    recs = [Record("/joint_states", "sensor_msgs/msg/JointState", 2, js.serialize()),
+            Record("/tipover/warning", "std_msgs/msg/Bool", 1,
+                   ros.std_msgs.msg.Bool(data=True).serialize()),
+            Record("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", 3,
+                   diag.serialize())]
+    path = tmp_path / "r.mcap"
+    assert write_mcap(path, recs) == {"/joint_states": 1, "/tipover/warning": 1,
+                                      "/diagnostics": 1}
+    store = get_typestore(Stores.ROS2_JAZZY)
+    with open(path, "rb") as f:
+        got = [(ch.topic, m.log_time, d, store.deserialize_cdr(m.data, s.name))
+               for s, ch, m, d in make_reader(
+                   f, decoder_factories=[DecoderFactory()]).iter_decoded_messages()]
+    assert [g[:2] for g in got] == [("/tipover/warning", 1), ("/joint_states", 2),
+                                    ("/diagnostics", 3)]
+    assert got[0][2].data is True and got[0][3].data is True
+    assert list(got[1][2].position) == [0.0, 0.5, -1.0] and got[1][3].header.stamp.sec == 7
+    assert got[2][3].status[0].level == 1 and got[2][2].status[0].hardware_id == "hw"
