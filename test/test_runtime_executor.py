@@ -116,16 +116,20 @@ def test_an_executor_runs_several_nodes(rt) -> None:
     b.destroy_node()
 
 
+# SIGINT always surfaces as KeyboardInterrupt; SIGTERM ends a waiting spin with
+# ExternalShutdownException, or lets spin return when it lands between two callbacks
+# (rclpy's spin loop checks ok() between callbacks too).
 @pytest.mark.parametrize(("sig", "expected"), [
-    (signal.SIGINT, "KeyboardInterrupt"), (signal.SIGTERM, "ExternalShutdownException")])
-def test_signals_end_spin_as_in_rclpy_and_shut_down(sig: int, expected: str) -> None:
+    (signal.SIGINT, {"KeyboardInterrupt"}),
+    (signal.SIGTERM, {"ExternalShutdownException", "none"})])
+def test_signals_end_spin_as_in_rclpy_and_shut_down(sig: int, expected: set[str]) -> None:
     domain = unique_domain()
     with peer("spin_until_sigint.py", domain=domain) as p:
         p.expect("spinning")
         p.proc.send_signal(sig)
         result = p.expect("stopped")
         assert p.close() == 0
-    assert result["exception"] == expected
+    assert result["exception"] in expected
     assert result["ok_after"] is False
 
 

@@ -129,3 +129,27 @@ def test_ros_discovery_info_lists_nodes_and_their_endpoints() -> None:
         entry = next(n for n in info.node_entities_info_seq if n.node_name == "graph_node")
         assert entry.node_namespace == "/m2"
         node.destroy_node()
+
+
+def test_undecodable_samples_are_dropped_and_logged_not_raised(capsys) -> None:
+    with runtime(unique_domain()) as rt:
+        node = rt.Node("robust")
+        js_type = rt.get_message("sensor_msgs/msg/JointState")
+        got: list = []
+        sub = node.create_subscription(js_type, "/robust", got.append, 10)
+        pub = node.create_publisher(js_type, "/robust", 10)
+        spin_until(node, lambda: pub.get_subscription_count() == 1, 10, "the local match")
+        good = js_type(header=rt.get_message("std_msgs/msg/Header")(frame_id="base"))
+        wire = good.serialize()
+        bad_frame = wire.replace(b"base", b"\xffase")  # a C++ node may send such bytes
+        bad_name = js_type(name=["boom"]).serialize().replace(b"boom", b"bo\xc3m")
+        for raw in (bad_frame, bad_name):  # well-formed CDR: Cyclone accepts and delivers
+            sample = js_type()
+            sample.serialize = lambda use_version_2=None, raw=raw: raw  # bytes as they are
+            pub._writer.write(sample)
+        pub.publish(js_type(name=["after"]))
+        spin_until(node, lambda: len(got) == 1, 10, "the valid sample after the bad ones")
+        assert got[0].name == ["after"] and sub.dropped == 2
+        node.destroy_node()
+    err = capsys.readouterr().err
+    assert "dropped a malformed JointState sample on /robust" in err
