@@ -186,3 +186,15 @@ def test_the_initial_angle_keys_are_remembered_as_written(tmp_path):
                                                         "stick_angle: -1.5")))
     assert sc.written["initial.boom_angle"] == ("initial.boom_angle_deg", 3)
     assert sc.written["initial.stick_angle"] == ("initial.stick_angle", 4)
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])
+def test_every_shipped_scenario_builds_a_simulator_at_rest(path):
+    from loglo_ros.model.runner import build_simulator
+
+    sc = load_scenario(path)
+    sim = build_simulator(sc)
+    s = sim.state
+    assert s.t == 0.0 and s.base_tilt == 0.0
+    assert s.boom_angle == pytest.approx(sc.boom_angle)
+    assert s.payload_mass == sc.payload_mass

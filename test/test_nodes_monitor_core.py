@@ -173,3 +173,47 @@ def test_drop_log_counts_every_drop_and_rate_limits_lines():
     line = log.record("joint_states", r, 6.0)
     assert line.endswith("(3 such drops in the last 6.0 s)")
     assert log.counts == {"non_finite": 4} and log.total == 4
+
+
+@pytest.mark.parametrize("msg,fieldname", [
+    (js(1.0, pos=(0.0, 1e6, 0.0)), "position[1]"),
+    (js(1.0, vel=(0.0, 0.0, -1e200)), "velocity[2]"),
+])
+def test_absurd_but_finite_joint_values_are_out_of_range(msg, fieldname):
+    r = JointStateValidator().check(msg, now=None)
+    assert (r.kind, r.field) == ("out_of_range", fieldname)
+
+
+def _pipeline(**kw):
+    from loglo_ros.model.params import load_machine
+    from loglo_ros.nodes.monitor_core import MonitorConfig, MonitorPipeline
+    from loglo_ros.paths import default_machine_file
+
+    cfg = MonitorConfig(tilt_source="joint_states", payload_mass=5000.0, **kw)
+    return MonitorPipeline(load_machine(default_machine_file()), cfg)
+
+
+def test_a_non_finite_assessment_is_dropped_and_does_not_feed_the_watch():
+    p = _pipeline()
+    assert not isinstance(p.on_joint_state(js(1.0, pos=(0.0, 0.8, -2.0)), None, 10.0),
+                          Rejection)
+    p.payload_mass = 1e308  # the model overflows on this
+    r = p.on_joint_state(js(1.01, pos=(0.0, 0.8, -2.0)), None, 11.0)
+    assert isinstance(r, Rejection) and (r.kind, r.field) == ("non_finite", "assessment")
+    assert p.joint_watch.last == 10.0
+
+
+def test_reconfigure_applies_thresholds_and_names_at_once():
+    import dataclasses
+
+    p = _pipeline()
+    out = p.on_joint_state(js(1.0, pos=(0.0, 0.8727, -2.2689)), None, 1.0)
+    assert not out.warning
+    p.reconfigure(dataclasses.replace(p.cfg, warning_margin_front=out.front_margin + 1.0,
+                                      boom_joint="b", stick_joint="s"))
+    assert isinstance(p.on_joint_state(js(1.01), None, 1.01), Rejection)  # old names
+    o2 = p.on_joint_state(js(1.02, names=("base_tilt", "b", "s"), pos=(0.0, 0.8727, -2.2689)),
+                          None, 1.02)
+    assert o2.warning
+    with pytest.raises(ValueError, match="tilt_source"):
+        p.reconfigure(dataclasses.replace(p.cfg, tilt_source="imu"))

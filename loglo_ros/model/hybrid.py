@@ -101,7 +101,6 @@ class Tolerances:
     event_xtol: float = 1e-12
     past_event: float = 1e-10
     restart_step: float = 1e-3
-    structured_jacobian: bool = True
 
     def atol(self, n: int) -> np.ndarray:
         """The absolute tolerance vector for a state of length ``n`` (6 or 12)."""
@@ -350,71 +349,6 @@ def rhs_tipping(edge: Phase, ctx: _Context, inp: Inputs, t: float, y: np.ndarray
     wd, a4, a5 = ctx.plant.phase2_accelerations(edge, x[TILT], x[Q4], x[Q5], x[W], x[V4],
                                                 x[V5], h[6], h[7], inp.payload_mass)
     return np.array([x[W], x[V4], x[V5], wd, a4, a5, h[0], h[1], h[2], h[3], h[4], h[5]])
-
-
-_FD_SCALE = (1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e5, 1e5, 1e-3, 1e5, 1e5, 1e-3)
-_SQRT_EPS = float(np.sqrt(np.finfo(float).eps))
-
-
-def _jacobian(phase: Phase, ctx: _Context, inp: Inputs, fun: Callable[..., np.ndarray]
-              ) -> Callable[[float, np.ndarray], np.ndarray] | None:
-    """A finite-difference Jacobian of the hydraulic right-hand side that uses its structure.
-
-    The solver's own finite differences cost one right-hand side per state (13). Here only the
-    columns of the mechanical state need the whole right-hand side (4 in phase 1, where the
-    base entries do not enter, 6 in phase 2); a chamber pressure acts on the accelerations only
-    through its torque, linearly (d tau / d P = +-A dX/dq, then D^-1), and on its own
-    circuit's rates; a spool position only on its own circuit's rates, evaluated with one
-    circuit (M2's ``circuit_derivatives``). Used only by the Newton iterations of the implicit
-    steps, so an inexact Jacobian could cost speed, never accuracy.
-    """
-    if ctx.hyd is None or phase not in _MOVING:
-        return None
-    from .hydraulics import circuit_derivatives, cylinder_kinematics
-
-    h = ctx.hyd
-    mech_cols = (Q4, Q5, V4, V5) if phase is Phase.STABLE else (TILT, Q4, Q5, W, V4, V5)
-    circuits = ((h.boom, Q4, V4, PBI, PBO, SB, 0), (h.stick, Q5, V5, PSI, PSO, SS, 1))
-
-    def jac(t: float, y: np.ndarray) -> np.ndarray:
-        n = len(y)
-        J = np.zeros((n, n))
-        f0 = fun(t, y)
-        for i in mech_cols:
-            d = _SQRT_EPS * max(abs(y[i]), _FD_SCALE[i])
-            yp = y.copy()
-            yp[i] += d
-            J[:, i] = (fun(t, yp) - f0) / d
-        x = y.tolist()
-        u = inp.commands(t)
-        # accelerations per unit torque: columns of D^-1 for the arm joints
-        if phase is Phase.STABLE:
-            d11, d12, d22, _, _ = ctx.plant.phase1(x[Q4], x[Q5], x[V4], x[V5], inp.payload_mass)
-            inv = np.linalg.inv(np.array([[d11, d12], [d12, d22]]))
-            rows = (V4, V5)
-        else:
-            D, _ = ctx.plant.phase2(phase, x[TILT], x[Q4], x[Q5], x[W], x[V4], x[V5],
-                                    inp.payload_mass)
-            inv = np.linalg.inv(D)[:, 1:]
-            rows = (W, V4, V5)
-        for c, iq, iv, ii, io, isp, k in circuits:
-            cyl = c.cylinder
-            _, dxdq = cylinder_kinematics(cyl, x[iq])
-            base = circuit_derivatives(c, h, x[iq], x[iv], x[isp], x[ii], x[io], u[k])
-            for col, dtau in ((ii, cyl.A_i * dxdq), (io, -cyl.A_o * dxdq)):
-                for r, a in zip(rows, inv[:, k] * dtau, strict=True):
-                    J[r, col] = a
-            for col, arg in ((ii, 5), (io, 6), (isp, 4)):
-                d = _SQRT_EPS * max(abs(x[col]), _FD_SCALE[col])
-                args = [c, h, x[iq], x[iv], x[isp], x[ii], x[io], u[k]]
-                args[arg] += d
-                pert = circuit_derivatives(*args)
-                J[ii, col] = (pert[0] - base[0]) / d
-                J[io, col] = (pert[1] - base[1]) / d
-                J[isp, col] = (pert[2] - base[2]) / d
-        return J
-
-    return jac
 
 
 def _rhs(phase: Phase, ctx: _Context, inp: Inputs) -> Callable[[float, np.ndarray], np.ndarray]:
@@ -888,10 +822,6 @@ class Simulator:
             # restart with the step size the last segment ended with (capped): saves the
             # solver's cautious start after every input change of a live run
             kw["first_step"] = min(self._last_h, self.tol.restart_step, t_bound - t)
-        if self.tol.structured_jacobian and self.tol.method in ("LSODA", "BDF", "Radau"):
-            jac = _jacobian(phase, self._ctx, self._inp, counted)
-            if jac is not None:
-                kw["jac"] = jac
         self._solver = cls(counted, t, y, t_bound, max_step=self.tol.max_step,
                            rtol=self.tol.rtol, atol=self.tol.atol(len(y)), **kw)
         self._g_old = [g.fn(t, y) for g in self._guards]

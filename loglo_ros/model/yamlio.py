@@ -146,8 +146,13 @@ def loads_yaml(text: str, *, file: str | None = None) -> tuple[Any, Source]:
         line = mark.line + 1 if mark is not None else None
         problem = getattr(exc, "problem", None) or str(exc)
         raise ConfigError(f"invalid YAML: {problem}", file=file, line=line) from exc
+    except RecursionError as exc:
+        raise ConfigError("invalid YAML: nested too deeply", file=file) from exc
     if node is not None:
-        _record_lines(node, "", src.lines)
+        try:
+            _record_lines(node, "", src.lines)
+        except RecursionError as exc:
+            raise ConfigError("invalid YAML: nested too deeply", file=file) from exc
     return data, src
 
 

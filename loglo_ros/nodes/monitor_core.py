@@ -23,11 +23,22 @@ REJECTION_KINDS = (
     "duplicate_name",
     "length_mismatch",
     "non_finite",
+    "out_of_range",
     "bad_quaternion",
     "time_backwards",
     "duplicate_stamp",
     "future_stamp",
 )
+
+
+#: Plausibility bounds of a joint sample: |angle| (rad) and |rate| (rad/s). Far beyond any
+#: hydraulic arm (and beyond them the model's squares of rates overflow), well above what a
+#: wrapped or unwrapped encoder reports.
+MAX_ANGLE = 100.0
+MAX_RATE = 100.0
+#: Payload messages above this (kg) are refused as implausible (the model's own limit is
+#: the machine's payload.max_mass; the monitor reports what it is told up to this bound).
+MAX_PAYLOAD = 1.0e5
 
 
 @dataclass(frozen=True)
@@ -182,6 +193,12 @@ class JointStateValidator:
                 return Rejection("non_finite", f"position[{i}]", f"joint {n!r} is {pos[i]}")
             if vel and not math.isfinite(vel[i]):
                 return Rejection("non_finite", f"velocity[{i}]", f"joint {n!r} is {vel[i]}")
+            if abs(pos[i]) > MAX_ANGLE:
+                return Rejection("out_of_range", f"position[{i}]",
+                                 f"joint {n!r} is {pos[i]:g} rad (|angle| <= {MAX_ANGLE:g})")
+            if vel and abs(vel[i]) > MAX_RATE:
+                return Rejection("out_of_range", f"velocity[{i}]",
+                                 f"joint {n!r} is {vel[i]:g} rad/s (|rate| <= {MAX_RATE:g})")
         t = stamp_seconds(msg.header)
         rej = self.order.check(t, now)
         if rej is not None:
@@ -490,6 +507,35 @@ class MonitorPipeline:
         self.unknown_names: set[str] = set()
         self.stale_episodes = 0
 
+    def reconfigure(self, cfg: MonitorConfig) -> None:
+        """Apply new settings at run time, keeping the state and the counters.
+
+        Thresholds, hysteresis, deadband, staleness, joint names, stamp limit, slope and
+        the filter window take effect at once (a new window restarts the filters); the tilt
+        source is fixed at start (it decides the subscriptions).
+        """
+        from ..model.monitor import make_plant
+        from .filters import PolynomialDifferentiator
+
+        cfg.check()
+        if cfg.tilt_source != self.cfg.tilt_source:
+            raise ValueError("tilt_source cannot change at run time (restart the node)")
+        old, self.cfg = self.cfg, cfg
+        self.latch.front_threshold = cfg.warning_margin_front
+        self.latch.rear_threshold = cfg.warning_margin_rear
+        self.latch.hysteresis = cfg.hysteresis
+        self.joint_watch.timeout = self.tilt_watch.timeout = cfg.stale_timeout
+        self.joints.boom_joint = cfg.boom_joint
+        self.joints.stick_joint = cfg.stick_joint
+        self.joints.base_joint = cfg.tilt_joint
+        self.joints.order.max_future = self.imu.order.max_future = cfg.max_future
+        if cfg.slope != old.slope:
+            self.imu.slope = cfg.slope
+            self.plant = make_plant(self.machine, cfg.slope)
+        if cfg.accel_window != old.accel_window:
+            self.pos_filter = PolynomialDifferentiator(2, window=cfg.accel_window, order=2)
+            self.vel_filter = PolynomialDifferentiator(2, window=cfg.accel_window, order=2)
+
     # -- inputs ---------------------------------------------------------------------------
     def on_tilt_value(self, value: Any, mono: float) -> Rejection | None:
         """A ``base_tilt`` Float64 (rad) arrived at monotonic time ``mono`` (s)."""
@@ -514,8 +560,9 @@ class MonitorPipeline:
         v = check_float(value)
         if isinstance(v, Rejection):
             return v
-        if v < 0.0:
-            return Rejection("non_finite", "data", f"payload mass {v:g} kg is negative")
+        if v < 0.0 or v > MAX_PAYLOAD:
+            return Rejection("out_of_range", "data",
+                             f"payload mass {v:g} kg outside [0, {MAX_PAYLOAD:g}] kg")
         self.payload_mass = v
         return None
 
@@ -528,12 +575,15 @@ class MonitorPipeline:
             self.pos_filter.reset()
             self.vel_filter.reset()
         self.unknown_names.update(s.unknown)
+        if self.cfg.tilt_source == "joint_states" and s.base_tilt is None:
+            return Rejection("missing_joint", "name",
+                             f"no joint named {self.cfg.tilt_joint!r} (tilt_source is "
+                             f"joint_states)")
+        # the watches are fed now (the state below must see this sample) and put back if
+        # the model cannot assess it
+        before = (self.joint_watch.last, self.tilt_watch.last, self.tilt)
         self.joint_watch.feed(mono)
         if self.cfg.tilt_source == "joint_states":
-            if s.base_tilt is None:
-                return Rejection("missing_joint", "name",
-                                 f"no joint named {self.cfg.tilt_joint!r} (tilt_source is "
-                                 f"joint_states)")
             self.tilt = s.base_tilt
             self.tilt_watch.feed(mono)
         d = self.pos_filter.update(s.t, (s.boom_angle, s.stick_angle))
@@ -545,14 +595,29 @@ class MonitorPipeline:
             v4, v5 = float(d.rate[0]), float(d.rate[1])
             a4, a5 = float(d.acc[0]), float(d.acc[1])
         tilt = self.tilt if self.tilt is not None else 0.0
-        return self._assess(s.t, s.boom_angle, s.stick_angle, v4, v5, a4, a5, tilt, mono)
+        out = self._assess(s.t, s.boom_angle, s.stick_angle, v4, v5, a4, a5, tilt, mono)
+        if isinstance(out, Rejection):
+            self.joint_watch.last, self.tilt_watch.last, self.tilt = before
+        return out
+
+    def _finite_assessment(self, a: Any) -> bool:
+        return all(math.isfinite(v) for v in (
+            a.moment_front, a.moment_rear, a.energy_stability_front, a.energy_stability_rear,
+            a.force_angle_front, a.force_angle_rear, *a.centre_of_gravity, *a.net_force))
 
     def _assess(self, t: float, q4: float, q5: float, v4: float, v5: float, a4: float,
-                a5: float, tilt: float, mono: float) -> Output:
+                a5: float, tilt: float, mono: float) -> Output | Rejection:
         from ..model.monitor import assess
 
         a = assess(self.machine, q4, q5, v4, v5, a4, a5, base_tilt=tilt,
                    slope=self.cfg.slope, payload_mass=self.payload_mass, plant=self.plant)
+        if not self._finite_assessment(a):
+            # last guard: nothing non-finite is published (e.g. a huge filtered
+            # acceleration after a jump); the sample is dropped and counted
+            return Rejection("non_finite", "assessment",
+                             f"the model gave a non-finite result for boom {q4:g} rad, stick "
+                             f"{q5:g} rad, rates ({v4:g}, {v5:g}) rad/s, accelerations "
+                             f"({a4:g}, {a5:g}) rad/s^2, payload {self.payload_mass:g} kg")
         front, rear = a.moment_front, -a.moment_rear
         self.samples += 1
         warn = self.latch.update(front, rear)

@@ -31,18 +31,32 @@ from pathlib import Path
 from typing import Any
 
 from .. import ros
-from ..model.errors import ConfigError, LogloError
+from ..model.errors import ConfigError
 from ..model.params import load_machine
 from ..paths import default_machine_file
 from . import topics as tp
 from .diagnostics import Level, StatusWrapper, Updater, to_msg
 from .monitor_core import (
     REJECTION_KINDS,
+    TILT_SOURCES,
     MonitorConfig,
     MonitorPipeline,
     MonitorState,
     Output,
     Rejection,
+)
+from .node_support import (
+    Rule,
+    at_least,
+    check_start,
+    finite,
+    non_empty,
+    non_negative,
+    one_of,
+    positive,
+    rules_callback,
+    run_node,
+    within,
 )
 
 std_msgs = ros.std_msgs
@@ -61,6 +75,28 @@ _LEVEL = {
 }
 
 
+#: Rules checked at start and on every run-time change.
+_RULES: dict[str, Rule] = {
+    "expected_rate_hz": positive,
+    "stale_periods": at_least(1),
+    "boom_joint": non_empty,
+    "stick_joint": non_empty,
+    "tilt_joint": non_empty,
+    "tilt_source": one_of(TILT_SOURCES),
+    "slope": within(-math.radians(45.0), math.radians(45.0), " rad"),
+    "initial_payload_mass": non_negative,
+    "warning_margin_front": finite,
+    "warning_margin_rear": finite,
+    "hysteresis": non_negative,
+    "tilt_deadband": non_negative,
+    "accel_filter_window": positive,
+    "max_future_stamp": positive,
+    "diagnostic_period": positive,
+    "marker_rate_hz": positive,
+    "marker_frame": non_empty,
+}
+
+
 class MonitorNode(ros.Node):
     """The tip-over monitor (parameters in ``msg_config/monitor_node.yaml``)."""
 
@@ -68,39 +104,34 @@ class MonitorNode(ros.Node):
         super().__init__("monitor_node", **kwargs)
         p = self.declare_parameter
         machine_file = str(p("machine_file", "").value)
-        rate = float(p("expected_rate_hz", 100.0).value)
-        periods = int(p("stale_periods", 3).value)
-        if not (math.isfinite(rate) and rate > 0.0):
-            raise ConfigError(f"must be > 0 Hz, got {rate}", key="expected_rate_hz")
-        if periods < 1:
-            raise ConfigError(f"must be >= 1, got {periods}", key="stale_periods")
-        try:
-            cfg = MonitorConfig(
-                boom_joint=str(p("boom_joint", "boom").value),
-                stick_joint=str(p("stick_joint", "stick").value),
-                tilt_joint=str(p("tilt_joint", "base_tilt").value),
-                tilt_source=str(p("tilt_source", "base_tilt").value),
-                slope=float(p("slope", 0.0).value),
-                payload_mass=float(p("initial_payload_mass", 5000.0).value),
-                warning_margin_front=float(p("warning_margin_front", 50000.0).value),
-                warning_margin_rear=float(p("warning_margin_rear", 50000.0).value),
-                hysteresis=float(p("hysteresis", 10000.0).value),
-                tilt_deadband=float(p("tilt_deadband", 0.0087).value),
-                stale_timeout=periods / rate,
-                accel_window=float(p("accel_filter_window", 0.1).value),
-                max_future=float(p("max_future_stamp", 0.5).value),
-            )
-            cfg.check()
-        except ValueError as exc:
-            raise ConfigError(str(exc), key="monitor_node parameters") from exc
-        self.hardware_id = str(p("hardware_id", "cat215b").value)
-        diag_period = float(p("diagnostic_period", 1.0).value)
-        marker_rate = float(p("marker_rate_hz", 10.0).value)
-        prefix = str(p("frame_prefix", "").value)
-        self.marker_frame = prefix + str(p("marker_frame", tp.FOOTPRINT_FRAME).value)
-        for name, v in (("diagnostic_period", diag_period), ("marker_rate_hz", marker_rate)):
-            if not (math.isfinite(v) and v > 0.0):
-                raise ConfigError(f"must be > 0, got {v}", key=name)
+        p("expected_rate_hz", 100.0)
+        p("stale_periods", 3)
+        p("boom_joint", "boom")
+        p("stick_joint", "stick")
+        p("tilt_joint", "base_tilt")
+        p("tilt_source", "base_tilt")
+        p("slope", 0.0)
+        p("initial_payload_mass", 5000.0)
+        p("warning_margin_front", 50000.0)
+        p("warning_margin_rear", 50000.0)
+        p("hysteresis", 10000.0)
+        p("tilt_deadband", 0.0087)
+        p("accel_filter_window", 0.1)
+        p("max_future_stamp", 0.5)
+        p("hardware_id", "cat215b")
+        p("diagnostic_period", 1.0)
+        p("marker_rate_hz", 10.0)
+        p("frame_prefix", "")
+        p("marker_frame", tp.FOOTPRINT_FRAME)
+        check_start(self, _RULES)
+        if self.get_parameter("boom_joint").value == self.get_parameter("stick_joint").value:
+            raise ConfigError("must differ from stick_joint", key="boom_joint")
+        cfg = self._config()
+        self.hardware_id = str(self.get_parameter("hardware_id").value)
+        diag_period = float(self.get_parameter("diagnostic_period").value)
+        marker_rate = float(self.get_parameter("marker_rate_hz").value)
+        prefix = str(self.get_parameter("frame_prefix").value)
+        self.marker_frame = prefix + str(self.get_parameter("marker_frame").value)
 
         path = Path(machine_file) if machine_file else default_machine_file()
         self.machine = load_machine(path)
@@ -146,8 +177,62 @@ class MonitorNode(ros.Node):
                                period=diag_period, hardware_id=self.hardware_id)
         self.updater.add("tip-over", self._diagnose)
         self._publish_latched()
-        self.create_timer(1.0 / rate, self._on_watch)
+        self.create_timer(1.0 / float(self.get_parameter("expected_rate_hz").value),
+                          self._on_watch)
         self.create_timer(1.0 / marker_rate, self._publish_markers)
+        self.add_on_set_parameters_callback(
+            rules_callback(_RULES, cross=self._cross_check, apply=self._apply_params))
+
+    # -- parameters -----------------------------------------------------------------------
+    def _config(self, new: dict[str, Any] | None = None) -> MonitorConfig:
+        """The MonitorConfig of the current parameters, with ``new`` values over them."""
+        new = new or {}
+
+        def get(name: str) -> Any:
+            return new[name] if name in new else self.get_parameter(name).value
+
+        try:
+            cfg = MonitorConfig(
+                boom_joint=str(get("boom_joint")), stick_joint=str(get("stick_joint")),
+                tilt_joint=str(get("tilt_joint")), tilt_source=str(get("tilt_source")),
+                slope=float(get("slope")), payload_mass=float(get("initial_payload_mass")),
+                warning_margin_front=float(get("warning_margin_front")),
+                warning_margin_rear=float(get("warning_margin_rear")),
+                hysteresis=float(get("hysteresis")), tilt_deadband=float(get("tilt_deadband")),
+                stale_timeout=int(get("stale_periods")) / float(get("expected_rate_hz")),
+                accel_window=float(get("accel_filter_window")),
+                max_future=float(get("max_future_stamp")))
+            cfg.check()
+        except ValueError as exc:
+            raise ConfigError(str(exc), key="monitor_node parameters") from exc
+        return cfg
+
+    def _cross_check(self, new: dict[str, Any]) -> str | None:
+        boom = new.get("boom_joint", self.get_parameter("boom_joint").value)
+        stick = new.get("stick_joint", self.get_parameter("stick_joint").value)
+        if boom == stick:
+            name = "boom_joint" if "boom_joint" in new else "stick_joint"
+            return f"{name}: boom_joint and stick_joint must differ, both would be {boom!r}"
+        if "tilt_source" in new and new["tilt_source"] != self.cfg.tilt_source:
+            return "tilt_source: fixed at start (it decides the subscriptions); restart the node"
+        return None
+
+    def _apply_params(self, new: dict[str, Any]) -> None:
+        self.cfg = self._config(new)
+        self.pipe.reconfigure(self.cfg)
+        if "diagnostic_period" in new:
+            self.updater.period = float(new["diagnostic_period"])
+        if "hardware_id" in new:
+            self.updater.hardware_id = self.hardware_id = str(new["hardware_id"])
+        if "marker_frame" in new or "frame_prefix" in new:
+            prefix = str(new.get("frame_prefix", self.get_parameter("frame_prefix").value))
+            frame = str(new.get("marker_frame", self.get_parameter("marker_frame").value))
+            self.marker_frame = prefix + frame
+        later = sorted(set(new) & {"machine_file", "marker_rate_hz", "expected_rate_hz",
+                                   "initial_payload_mass"})
+        self.get_logger().info(f"parameters {sorted(new)} set"
+                               + (f"; {later} take full effect when the node restarts"
+                                  if later else ""))
 
     # -- clocks ---------------------------------------------------------------------------
     def _now(self) -> float | None:
@@ -339,21 +424,7 @@ class MonitorNode(ros.Node):
 
 def main(args: list[str] | None = None) -> int:
     """Run monitor_node (``ros2 run loglo_ros monitor_node``)."""
-    ros.init(args=args)
-    node = None
-    try:
-        node = MonitorNode()
-        ros.spin(node)
-    except (KeyboardInterrupt, ros.ExternalShutdownException):
-        pass
-    except (ConfigError, LogloError) as exc:
-        print(f"monitor_node: {exc}", file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        ros.try_shutdown()
-    return 0
+    return run_node("monitor_node", MonitorNode, args)
 
 
 if __name__ == "__main__":

@@ -25,11 +25,12 @@ import time
 from typing import Any
 
 from .. import ros
-from ..model.errors import ConfigError, LogloError
+from ..model.errors import ConfigError
 from ..model.scenario import load_scenario
 from ..paths import scenario_file
 from . import topics as tp
 from .monitor_core import JointSample, JointStateValidator, stamp_seconds
+from .node_support import positive, rules_callback, run_node
 from .player_core import PlayerCore, Step
 
 std_msgs = ros.std_msgs
@@ -58,6 +59,7 @@ class ScenarioPlayer(ros.Node):
         self._playing = False
         self._t0_clock: float | None = None
         self._t0_wall: float | None = None
+        self._last_clock: float | None = None
         self._wait_since = time.monotonic()
         self._signals: dict[str, float] = {}
         self._last_t = 0.0
@@ -81,11 +83,31 @@ class ScenarioPlayer(ros.Node):
                                      qos(ros, tp.CLOCK))
         else:
             self.create_timer(1.0 / rate, self._on_timer)
+        self.add_on_set_parameters_callback(rules_callback(
+            {"speed": positive, "publish_rate_hz": positive, "wait_for_sim": positive},
+            apply=self._apply_params))
         self.get_logger().info(
             f"scenario {self.scenario.name!r} ({self.scenario.duration:g} s, "
             f"{len(self.scenario.triggers)} triggers, {len(self.scenario.payload_events)} "
             f"payload events) at speed {self.speed:g} on "
             f"{'/clock' if self.use_sim_time else 'the wall clock'}")
+
+    def _apply_params(self, new: dict[str, Any]) -> None:
+        if "speed" in new:
+            # keep scenario time continuous: re-anchor the start at the current time
+            old, speed = self.speed, float(new["speed"])
+            if self._t0_wall is not None:
+                now = time.monotonic()
+                self._t0_wall = now - (now - self._t0_wall) * old / speed
+            if self._t0_clock is not None and self._last_clock is not None:
+                c = self._last_clock
+                self._t0_clock = c - (c - self._t0_clock) * old / speed
+            self.speed = speed
+        if "wait_for_sim" in new:
+            self.wait_for_sim = float(new["wait_for_sim"])
+        rest = sorted(set(new) - {"speed", "wait_for_sim"})
+        if rest:
+            self.get_logger().warn(f"parameters {rest} take effect when the node restarts")
 
     def _sim_time_param(self) -> bool:
         if self.has_parameter("use_sim_time"):
@@ -134,6 +156,7 @@ class ScenarioPlayer(ros.Node):
     def _on_clock(self, msg: Any) -> None:
         c = msg.clock
         now = float(c.sec) + 1e-9 * float(c.nanosec)
+        self._last_clock = now
         if self._t0_clock is None:
             self._t0_clock = now
             self.get_logger().info(f"following /clock from {now:.3f} s")
@@ -184,29 +207,19 @@ class ScenarioPlayer(ros.Node):
             self.get_logger().info(f"payload {step.payload_mass:g} kg at t = {step.t:.3f} s")
 
 
+def _play_until_done(node: ScenarioPlayer) -> None:
+    """Spin until the scenario is over (``exit_at_end``), then let the last commands out."""
+    while ros.ok() and not (node.finished and node.exit_at_end):
+        ros.spin_once(node, timeout_sec=0.1)
+    if node.finished:
+        deadline = time.monotonic() + 0.2
+        while ros.ok() and time.monotonic() < deadline:
+            ros.spin_once(node, timeout_sec=0.05)
+
+
 def main(args: list[str] | None = None) -> int:
     """Run the scenario player; returns when the scenario is over (``exit_at_end``)."""
-    ros.init(args=args)
-    node = None
-    try:
-        node = ScenarioPlayer()
-        while ros.ok() and not (node.finished and node.exit_at_end):
-            ros.spin_once(node, timeout_sec=0.1)
-        if node.finished:
-            # let the neutral commands go out before the writers are destroyed
-            deadline = time.monotonic() + 0.2
-            while ros.ok() and time.monotonic() < deadline:
-                ros.spin_once(node, timeout_sec=0.05)
-    except (KeyboardInterrupt, ros.ExternalShutdownException):
-        pass
-    except (ConfigError, LogloError) as exc:
-        print(f"scenario_player: {exc}", file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        ros.try_shutdown()
-    return 0
+    return run_node("scenario_player", ScenarioPlayer, args, loop=_play_until_done)
 
 
 if __name__ == "__main__":

@@ -29,7 +29,6 @@ import dataclasses
 import math
 import sys
 import time
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -42,6 +41,16 @@ from ..model.stability import Phase
 from ..paths import default_machine_file, scenario_file
 from . import topics as tp
 from .diagnostics import Level, StatusWrapper, Updater, to_msg
+from .node_support import (
+    Rule,
+    check_start,
+    non_empty,
+    positive,
+    rules_callback,
+    run_node,
+    vector3,
+    within,
+)
 from .sim_core import (
     CommandChannel,
     IssueLog,
@@ -75,6 +84,21 @@ def state_is_finite(st: SimState, *, hydraulics: bool) -> bool:
     return all(math.isfinite(float(getattr(st, f))) for f in fields)
 
 
+#: Rules of the parameters that do not depend on the machine (checked at start and on
+#: every run-time change; the machine-dependent ones are added once it is loaded).
+_BASE_RULES: dict[str, Rule] = {
+    "publish_rate_hz": positive,
+    "real_time_factor": positive,
+    "command_timeout": positive,
+    "diagnostic_period": positive,
+    "slope": within(-math.radians(45.0), math.radians(45.0), " rad"),
+    "origin": vector3,
+    "world_frame": non_empty,
+    "base_frame": non_empty,
+    "imu_frame": non_empty,
+}
+
+
 class SimNode(ros.Node):
     """The live simulator node (parameters in ``msg_config/sim_node.yaml``)."""
 
@@ -100,8 +124,7 @@ class SimNode(ros.Node):
         self.publish_clock = bool(p("publish_clock", self.rtf != 1.0).value)
         diag_period = float(p("diagnostic_period", 1.0).value)
         hardware_id = str(p("hardware_id", "loglo_sim").value)
-        _check_params(rate=rate, rtf=self.rtf, timeout=timeout, origin=origin,
-                      diag_period=diag_period)
+        check_start(self, _BASE_RULES)
         self.origin = (origin[0], origin[1], origin[2])
 
         if scenario:
@@ -117,6 +140,12 @@ class SimNode(ros.Node):
         lim = self.machine.limits
         check_in_limits(self.q4_0, *lim.boom_angle, src_file=None, key="initial_boom_angle")
         check_in_limits(self.q5_0, *lim.stick_angle, src_file=None, key="initial_stick_angle")
+        self.rules = {**_BASE_RULES, **self._machine_rules()}
+        if not scenario:
+            check_start(self, self.rules)
+        why = self.rules["initial_payload_mass"](self.m_p0)
+        if why is not None:
+            raise ConfigError(why, key="initial_payload_mass")
         self.front_x = self.machine.edges.front[0]
         self.rear_x = self.machine.edges.rear[0]
 
@@ -169,6 +198,7 @@ class SimNode(ros.Node):
         else:
             self.get_logger().info("waiting for the first valve command to start")
         self.timer = self.create_timer(self.pacer.wall_period, self._tick)
+        self.add_on_set_parameters_callback(rules_callback(self.rules, apply=self._apply_params))
 
     # -- set-up ---------------------------------------------------------------------------
     def _apply_scenario(self, name: str) -> None:
@@ -181,6 +211,50 @@ class SimNode(ros.Node):
         self._scenario_machine = sc.machine_file
         self.get_logger().info(f"initial state, slope and machine from scenario {sc.name!r} "
                                f"(overrides the initial_*, slope and hydraulics parameters)")
+
+    def _machine_rules(self) -> dict[str, Rule]:
+        lim = self.machine.limits
+        deg = math.degrees
+        return {
+            "initial_boom_angle": within(*lim.boom_angle, unit=f" rad (the boom's joint limits,"
+                                         f" {deg(lim.boom_angle[0]):.1f} to "
+                                         f"{deg(lim.boom_angle[1]):.1f} deg)"),
+            "initial_stick_angle": within(*lim.stick_angle, unit=f" rad (the stick's joint "
+                                          f"limits, {deg(lim.stick_angle[0]):.1f} to "
+                                          f"{deg(lim.stick_angle[1]):.1f} deg)"),
+            "initial_payload_mass": within(0.0, self.machine.payload.max_mass,
+                                           unit=" kg (the machine's payload range)"),
+        }
+
+    def _apply_params(self, new: dict[str, Any]) -> None:
+        """Apply accepted run-time changes (rules checked already)."""
+        later = []
+        for name, value in new.items():
+            if name == "command_timeout":
+                for ch in self.channels.values():
+                    ch.timeout = float(value)
+            elif name == "diagnostic_period":
+                self.updater.period = float(value)
+            elif name == "initial_boom_angle":
+                self.q4_0 = float(value)
+            elif name == "initial_stick_angle":
+                self.q5_0 = float(value)
+            elif name == "initial_payload_mass":
+                self.m_p0 = float(value)
+            elif name == "slope":
+                self.slope = float(value)
+            elif name == "hydraulics":
+                self.use_hydraulics = bool(value)
+            elif name != "use_sim_time":
+                later.append(name)
+        applied = sorted(set(new) - set(later))
+        if applied:
+            self.get_logger().info(f"parameters {applied} set (command_timeout and "
+                                   f"diagnostic_period now; the initial state, slope and "
+                                   f"hydraulics at the next sim/reset)")
+        if later:
+            self.get_logger().warn(f"parameters {sorted(later)} set; they take effect when "
+                                   f"the node restarts")
 
     def _new_simulator(self, t0: float) -> Simulator:
         return Simulator(self.machine, slope=self.slope, boom_angle=self.q4_0,
@@ -446,34 +520,9 @@ class SimNode(ros.Node):
         self.pub_diag.publish(to_msg(diagnostic_msgs, stats, self._stamp(self.t_node)))
 
 
-def _check_params(*, rate: float, rtf: float, timeout: float, origin: Sequence[float],
-                  diag_period: float) -> None:
-    """Reject bad parameters at start, naming the parameter."""
-    for name, v in (("publish_rate_hz", rate), ("real_time_factor", rtf),
-                    ("command_timeout", timeout), ("diagnostic_period", diag_period)):
-        if not (math.isfinite(v) and v > 0.0):
-            raise ConfigError(f"must be a finite number > 0, got {v}", key=name)
-    if len(origin) != 3 or not all(math.isfinite(v) for v in origin):
-        raise ConfigError(f"must be three finite numbers (m), got {list(origin)}", key="origin")
-
-
 def main(args: list[str] | None = None) -> int:
     """Run sim_node (``ros2 run loglo_ros sim_node`` / ``python -m loglo_ros.nodes.sim_node``)."""
-    ros.init(args=args)
-    node = None
-    try:
-        node = SimNode()
-        ros.spin(node)
-    except (KeyboardInterrupt, ros.ExternalShutdownException):
-        pass
-    except (ConfigError, LogloError) as exc:
-        print(f"sim_node: {exc}", file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        ros.try_shutdown()
-    return 0
+    return run_node("sim_node", SimNode, args)
 
 
 if __name__ == "__main__":

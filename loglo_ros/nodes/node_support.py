@@ -1,0 +1,171 @@
+"""What every loglo_ros node shares: the Jazzy ``main`` shape and parameter rules.
+
+:func:`run_node` is the ``main`` of a node as in ros2/demos (init, spin inside ``try``,
+``KeyboardInterrupt`` / ``ExternalShutdownException`` handled, ``destroy_node`` and
+``try_shutdown`` in ``finally``) plus issue 5's rule for bad start-up input: a bad command
+line, parameters file or parameter value ends the node with exit status 2 and one line
+naming what was wrong, no traceback.
+
+:func:`rules_callback` builds the on-set-parameters callback that refuses a run-time value
+breaking its rule, with a reason naming the parameter (rclpy semantics: the node keeps its
+old value).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
+
+from .. import ros
+
+#: A rule: returns None when ``value`` is acceptable, else what is wrong with it.
+Rule = Callable[[Any], "str | None"]
+
+
+def one_line(exc: BaseException) -> str:
+    """The exception's message on one line."""
+    return " ".join(str(exc).split())
+
+
+def run_node(name: str, factory: Callable[[], Any], args: Sequence[str] | None, *,
+             loop: Callable[[Any], None] | None = None) -> int:
+    """Init, build the node with ``factory``, spin (or ``loop(node)``), clean up.
+
+    Returns the exit status: 0, or 2 when the command line, a parameters file or a
+    parameter is bad (one line on stderr).
+    """
+    try:
+        ros.init(args=None if args is None else list(args))
+    except Exception as exc:  # noqa: BLE001 - any bad command line: one line, status 2
+        print(f"{name}: {one_line(exc)}", file=sys.stderr)
+        return 2
+    node = None
+    try:
+        try:
+            node = factory()
+        except Exception as exc:  # noqa: BLE001 - bad parameters / files at start
+            if isinstance(exc, (KeyboardInterrupt, ros.ExternalShutdownException)):
+                raise
+            print(f"{name}: {one_line(exc)}", file=sys.stderr)
+            return 2
+        if loop is not None:
+            loop(node)
+        else:
+            ros.spin(node)
+    except (KeyboardInterrupt, ros.ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        ros.try_shutdown()
+    return 0
+
+
+# -- rules --------------------------------------------------------------------------------
+def positive(value: Any) -> str | None:
+    """A finite number > 0."""
+    v = float(value)
+    return None if math.isfinite(v) and v > 0.0 else f"must be a finite number > 0, got {v}"
+
+
+def non_negative(value: Any) -> str | None:
+    """A finite number >= 0."""
+    v = float(value)
+    return None if math.isfinite(v) and v >= 0.0 else f"must be a finite number >= 0, got {v}"
+
+
+def finite(value: Any) -> str | None:
+    """A finite number."""
+    v = float(value)
+    return None if math.isfinite(v) else f"must be finite, got {v}"
+
+
+def within(lo: float, hi: float, unit: str = "") -> Rule:
+    """A finite number in [lo, hi]."""
+    def rule(value: Any) -> str | None:
+        v = float(value)
+        if math.isfinite(v) and lo <= v <= hi:
+            return None
+        return f"must be within [{lo:g}, {hi:g}]{unit}, got {v:g}"
+
+    return rule
+
+
+def at_least(n: int) -> Rule:
+    """An integer >= n."""
+    def rule(value: Any) -> str | None:
+        return None if int(value) >= n else f"must be >= {n}, got {value}"
+
+    return rule
+
+
+def one_of(choices: Sequence[str]) -> Rule:
+    """One of ``choices``."""
+    def rule(value: Any) -> str | None:
+        return None if value in choices else f"must be one of {list(choices)}, got {value!r}"
+
+    return rule
+
+
+def vector3(value: Any) -> str | None:
+    """Three finite numbers."""
+    vals = list(value)
+    if len(vals) == 3 and all(math.isfinite(float(v)) for v in vals):
+        return None
+    return f"must be three finite numbers, got {vals}"
+
+
+def non_empty(value: Any) -> str | None:
+    """A non-empty string."""
+    return None if str(value).strip() else "must not be empty"
+
+
+def check_start(node: Any, rules: Mapping[str, Rule]) -> None:
+    """Check the node's declared values against ``rules`` at start.
+
+    Raises ConfigError naming the first parameter breaking its rule.
+    """
+    from ..model.errors import ConfigError
+
+    for name, rule in rules.items():
+        if node.has_parameter(name):
+            try:
+                why = rule(node.get_parameter(name).value)
+            except (TypeError, ValueError) as exc:
+                why = f"bad value ({exc})"
+            if why is not None:
+                raise ConfigError(why, key=name)
+
+
+def rules_callback(rules: Mapping[str, Rule], *,
+                   cross: Callable[[dict[str, Any]], str | None] | None = None,
+                   apply: Callable[[dict[str, Any]], None] | None = None) -> Callable:
+    """An on-set-parameters callback checking each parameter against ``rules``.
+
+    ``cross`` checks the new values together (e.g. two names that must differ) and returns
+    the reason to refuse; ``apply`` is called with the accepted ``{name: value}``.
+    """
+    def callback(params: list[Any]) -> Any:
+        new: dict[str, Any] = {}
+        for p in params:
+            rule = rules.get(p.name)
+            if rule is not None:
+                try:
+                    why = rule(p.value)
+                except (TypeError, ValueError) as exc:
+                    why = f"bad value {p.value!r} ({exc})"
+                if why is not None:
+                    return ros.SetParametersResult(successful=False,
+                                                   reason=f"{p.name}: {why}")
+            new[p.name] = p.value
+        if cross is not None:
+            why = cross(new)
+            if why is not None:
+                return ros.SetParametersResult(successful=False, reason=why)
+        if apply is not None:
+            apply(new)
+        return ros.SetParametersResult(successful=True)
+
+    return callback
