@@ -167,19 +167,27 @@ def main(argv: list[str] | None = None) -> int:
     """Run both measurements and print the tables."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seconds", type=float, default=3.0, help="length of each measurement")
+    ap.add_argument("--rates", type=float, nargs="+", default=[100.0, 1000.0],
+                    help="input rates (Hz) of the latency measurement")
+    ap.add_argument("--repeat", type=int, default=1, help="repetitions of each rate")
+    ap.add_argument("--no-sim", action="store_true", help="skip the simulator CPU part")
     ns = ap.parse_args(argv)
     domain = 50 + os.getpid() % 50
     with tempfile.TemporaryDirectory() as d:
         logs = Path(d)
-        rows = [latency(r, ns.seconds, domain, logs) for r in (100.0, 1000.0)]
+        rows = [latency(r, ns.seconds, domain, logs) for r in ns.rates
+                for _ in range(ns.repeat)]
+        load = os.getloadavg()[0]
         print("\nmonitor_node end-to-end latency (JointState published -> front_margin "
-              "received), embedded runtime, loopback")
+              f"received), embedded runtime, loopback; load average {load:.2f}")
         print(f"{'input Hz':>9} {'sent':>6} {'recv':>6} {'dropped':>8} {'median ms':>10} "
               f"{'p99 ms':>8} {'max ms':>8} {'monitor CPU s':>14}")
         for r in rows:
             print(f"{r['rate_hz']:9.0f} {r['sent']:6d} {r['received']:6d} {r['dropped']:8d} "
                   f"{r['median_ms']:10.3f} {r['p99_ms']:8.3f} {r['max_ms']:8.2f} "
                   f"{r['monitor_cpu_s']:14.2f}")
+        if ns.no_sim:
+            return 0
         sims = [(m, sim_cpu(max(ns.seconds, 5.0), domain, logs, moving=m))
                 for m in (False, True)]
         print("\nsim_node CPU at 100 Hz real time (% of one core, /proc/<pid>/stat)")

@@ -497,7 +497,8 @@ def plot(path: Path, rec: Any, t0: float, thresholds: tuple[float, float]) -> No
 # ----------------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
     """Options of ``loglo-ros demo``."""
-    p = argparse.ArgumentParser(prog="loglo-ros demo", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog="loglo-ros demo", description=(
+        "Run sim_node, monitor_node and scenario_player live; record, plot, summarize."))
     p.add_argument("--scenario", default="paper_case1_horizontal",
                    help="shipped scenario name or file (default paper_case1_horizontal)")
     p.add_argument("--speed", type=float, default=2.0,

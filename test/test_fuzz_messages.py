@@ -303,7 +303,7 @@ def test_the_command_channel_applies_only_finite_commands_within_plus_minus_one(
     ch = CommandChannel("boom", timeout=0.25)
     t = 0.0
     non_finite = out_of_range = 0
-    last = 0.0
+    last, stamp = 0.0, None
     for value, dt in cmds:
         t += dt
         issue = ch.receive(value, t)
@@ -311,7 +311,7 @@ def test_the_command_channel_applies_only_finite_commands_within_plus_minus_one(
             non_finite += 1
             assert issue is not None and issue.kind == "non_finite"
         else:
-            last = max(-1.0, min(1.0, value))
+            last, stamp = max(-1.0, min(1.0, value)), t
             if abs(value) > 1.0:
                 out_of_range += 1
                 assert issue is not None and issue.kind == "out_of_range"
@@ -319,7 +319,9 @@ def test_the_command_channel_applies_only_finite_commands_within_plus_minus_one(
                 assert issue is None
         eff = ch.effective(t)
         assert math.isfinite(eff) and -1.0 <= eff <= 1.0
-        assert eff == (last if ch.stamp is not None else 0.0)
+        # the last valid command, neutral before the first one and once it is too old
+        fresh = stamp is not None and t - stamp <= 0.25
+        assert eff == (last if fresh else 0.0)
     assert ch.counts["non_finite"] == non_finite
     assert ch.counts["out_of_range"] == out_of_range
 
@@ -476,3 +478,47 @@ def test_sim_callbacks_take_any_command_and_payload_and_publish_only_finite_numb
 
     check()
     assert sim.fault is None or "left its validity" in sim.fault
+
+
+@pytest.fixture
+def player(request):
+    from loglo_ros.nodes.scenario_player import ScenarioPlayer
+
+    rt.init(args=[], domain_id=_domain(request.node.name))
+    n = ScenarioPlayer(parameter_overrides=[rt.Parameter("use_sim_time", value=True),
+                                            rt.Parameter("speed", value=1.0)])
+    n.sent = _capture(n, ("boom", "stick", "payload"))
+    yield n
+    n.destroy_node()
+    rt.try_shutdown()
+
+
+def test_player_callbacks_take_any_input_and_send_only_valid_commands(player):
+    f64 = rt.get_message("std_msgs/msg/Float64")
+    clock_t = rt.get_message("rosgraph_msgs/msg/Clock")
+
+    @FUZZ_NODE
+    @given(st.lists(st.one_of(
+        st.tuples(st.just("js"), joint_states(sane_names=True) | joint_states()),
+        st.tuples(st.sampled_from(["front", "rear"]), any_float),
+        st.tuples(st.just("clock"), st.tuples(int32, uint32))), min_size=1, max_size=8))
+    def check(events):
+        for kind, value in events:
+            if kind == "js":
+                player._on_joint_state(_as_msg(value))
+            elif kind == "front":
+                player._on_front(f64(data=value))
+            elif kind == "rear":
+                player._on_rear(f64(data=value))
+            else:
+                c = clock_t()
+                c.clock.sec, c.clock.nanosec = value
+                player._on_clock(c)
+        for name in ("boom", "stick"):
+            for out in player.sent[name]:
+                assert math.isfinite(out.data) and -1.0 <= out.data <= 1.0, (name, out.data)
+        for out in player.sent["payload"]:
+            assert math.isfinite(out.data) and out.data >= 0.0
+        assert all(math.isfinite(v) for v in player._signals.values()), player._signals
+
+    check()

@@ -204,7 +204,7 @@ CLI_CASES = [
     ("duration: 2.0", "duration: 2.0\nmachine: no_such_machine.yaml",
      "machine: machine file not found"),
     ("  boom_angle_deg: 40.0", "  boom_angle_deg: 80.0",
-     "initial.boom_angle: must be within the joint limits"),
+     "initial.boom_angle_deg: must be within the joint limits"),
 ]
 
 

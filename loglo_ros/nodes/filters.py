@@ -16,7 +16,6 @@ noise gain than the centred Savitzky-Golay filter. Widen ``window`` for noisy se
 from __future__ import annotations
 
 import math
-from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -50,6 +49,10 @@ class PolynomialDifferentiator:
         window: length of the window in seconds of stamp time (> 0).
         order: polynomial degree, 1 or 2 (2 gives second derivatives).
         max_samples: cap on the samples kept (bounds the cost at high input rates).
+
+    The samples live in a doubled ring buffer (each written twice, ``cap`` apart), so the
+    newest ``n`` are always one contiguous slice; the fit solves the (order+1)-square
+    normal equations on time scaled to [-1, 0], a few microseconds whatever the rate.
     """
 
     def __init__(self, channels: int, *, window: float, order: int = 2,
@@ -65,18 +68,21 @@ class PolynomialDifferentiator:
         self.channels = channels
         self.window = float(window)
         self.order = order
-        self._t: deque[float] = deque(maxlen=max_samples)
-        self._x: deque[np.ndarray] = deque(maxlen=max_samples)
+        self._cap = int(max_samples)
+        self._tb = np.zeros(2 * self._cap)
+        self._xb = np.zeros((2 * self._cap, channels))
+        self._head = -1
+        self._n = 0
 
     def reset(self) -> None:
         """Forget every sample (e.g. after a gap or a jump back in time)."""
-        self._t.clear()
-        self._x.clear()
+        self._head = -1
+        self._n = 0
 
     @property
     def last_stamp(self) -> float | None:
         """Stamp (s) of the newest sample, or None when empty."""
-        return self._t[-1] if self._t else None
+        return float(self._tb[self._head]) if self._n else None
 
     def update(self, t: float, x: Sequence[float]) -> Derivatives:
         """Add the sample ``x`` taken at stamp ``t`` (s) and return the fit at ``t``.
@@ -90,28 +96,33 @@ class PolynomialDifferentiator:
             raise ValueError(f"sample must have {self.channels} values, got shape {xa.shape}")
         if not (math.isfinite(t) and np.all(np.isfinite(xa))):
             raise ValueError(f"non-finite sample at t={t}: {xa}")
-        if self._t and t <= self._t[-1]:
-            raise ValueError(f"stamp {t} is not after the previous stamp {self._t[-1]}")
-        self._t.append(float(t))
-        self._x.append(xa)
-        while len(self._t) > 1 and t - self._t[0] > self.window:
-            self._t.popleft()
-            self._x.popleft()
-        return self._fit()
+        if self._n and t <= self._tb[self._head]:
+            raise ValueError(f"stamp {t} is not after the previous stamp "
+                             f"{self._tb[self._head]}")
+        cap = self._cap
+        h = self._head = (self._head + 1) % cap
+        self._tb[h] = self._tb[h + cap] = t
+        self._xb[h] = self._xb[h + cap] = xa
+        n = self._n = min(self._n + 1, cap)
+        lo = h + cap - n + 1
+        drop = int(np.searchsorted(self._tb[lo:h + cap + 1], t - self.window, side="left"))
+        self._n = max(1, n - drop)
+        return self._fit(float(t), xa)
 
-    def _fit(self) -> Derivatives:
-        m = len(self._t)
-        t_new = self._t[-1]
-        x_new = self._x[-1]
+    def _fit(self, t_new: float, x_new: np.ndarray) -> Derivatives:
+        m = self._n
         zeros = np.zeros(self.channels)
         if m == 1:
             return Derivatives(t_new, x_new.copy(), zeros, zeros.copy(), 0, 1, False)
+        end = self._head + self._cap + 1
+        ts = self._tb[end - m:end]
+        xs = self._xb[end - m:end]
         order = min(self.order, m - 1)
-        # Scaled, centred time keeps the Vandermonde matrix well conditioned.
-        h = t_new - self._t[0]
-        s = (np.fromiter(self._t, dtype=float, count=m) - t_new) / h
+        # Scaled, centred time keeps the normal equations well conditioned.
+        h = t_new - ts[0]
+        s = (ts - t_new) / h
         vander = np.vander(s, order + 1, increasing=True)
-        coef, *_ = np.linalg.lstsq(vander, np.vstack(self._x), rcond=None)
+        coef = np.linalg.solve(vander.T @ vander, vander.T @ xs)
         value = coef[0]
         rate = coef[1] / h
         acc = 2.0 * coef[2] / (h * h) if order >= 2 else zeros.copy()

@@ -586,12 +586,17 @@ class MonitorPipeline:
         if self.cfg.tilt_source == "joint_states":
             self.tilt = s.base_tilt
             self.tilt_watch.feed(mono)
-        d = self.pos_filter.update(s.t, (s.boom_angle, s.stick_angle))
+        # With velocities in the message: their filtered derivative is the acceleration;
+        # without: first and second derivatives of the positions' fit. One filter runs at a
+        # time; switching source restarts the other one's history.
         if s.boom_rate is not None and s.stick_rate is not None:
+            self.pos_filter.reset()
             dv = self.vel_filter.update(s.t, (s.boom_rate, s.stick_rate))
             v4, v5 = s.boom_rate, s.stick_rate
             a4, a5 = float(dv.rate[0]), float(dv.rate[1])
         else:
+            self.vel_filter.reset()
+            d = self.pos_filter.update(s.t, (s.boom_angle, s.stick_angle))
             v4, v5 = float(d.rate[0]), float(d.rate[1])
             a4, a5 = float(d.acc[0]), float(d.acc[1])
         tilt = self.tilt if self.tilt is not None else 0.0

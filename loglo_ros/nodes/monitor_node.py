@@ -94,6 +94,7 @@ _RULES: dict[str, Rule] = {
     "diagnostic_period": positive,
     "marker_rate_hz": positive,
     "marker_frame": non_empty,
+    "input_queue_depth": at_least(1),
 }
 
 
@@ -123,6 +124,7 @@ class MonitorNode(ros.Node):
         p("marker_rate_hz", 10.0)
         p("frame_prefix", "")
         p("marker_frame", tp.FOOTPRINT_FRAME)
+        depth = int(p("input_queue_depth", 50).value)
         check_start(self, _RULES)
         if self.get_parameter("boom_joint").value == self.get_parameter("stick_joint").value:
             raise ConfigError("must differ from stick_joint", key="boom_joint")
@@ -163,13 +165,18 @@ class MonitorNode(ros.Node):
                                               tp.DIAGNOSTICS, qos(ros, tp.DIAGNOSTICS))
         self.pub_markers = self.create_publisher(visualization_msgs.msg.MarkerArray,
                                                  tp.MARKERS, qos(ros, tp.MARKERS))
+        # The high-rate inputs: the sensor-data profile (best effort, so any writer matches)
+        # with a deeper reader queue, so a monitor descheduled for a few milliseconds still
+        # gets every sample of a 1 kHz stream (each is assessed on its own stamp).
+        sensor_in = ros.QoSProfile(depth=depth, reliability=ros.ReliabilityPolicy.BEST_EFFORT,
+                                   durability=ros.DurabilityPolicy.VOLATILE,
+                                   history=ros.HistoryPolicy.KEEP_LAST)
         self.create_subscription(sensor_msgs.msg.JointState, tp.JOINT_STATES,
-                                 self._on_joint_state, qos(ros, tp.JOINT_STATES))
+                                 self._on_joint_state, sensor_in)
         if cfg.tilt_source == "base_tilt":
-            self.create_subscription(f64, tp.BASE_TILT, self._on_tilt, qos(ros, tp.BASE_TILT))
+            self.create_subscription(f64, tp.BASE_TILT, self._on_tilt, sensor_in)
         elif cfg.tilt_source == "imu":
-            self.create_subscription(sensor_msgs.msg.Imu, tp.IMU, self._on_imu,
-                                     qos(ros, tp.IMU))
+            self.create_subscription(sensor_msgs.msg.Imu, tp.IMU, self._on_imu, sensor_in)
         self.create_subscription(f64, tp.PAYLOAD_MASS, self._on_payload,
                                  qos(ros, tp.PAYLOAD_MASS))
 

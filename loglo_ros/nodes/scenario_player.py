@@ -130,7 +130,12 @@ class ScenarioPlayer(ros.Node):
         t = self._scenario_time_of_stamp(stamp_seconds(msg.header))
         if t is None or self.finished:
             return
+        missing = set(self.core.missing)
         fired = self.core.observe(t, self._signals)
+        if self.core.missing - missing:
+            self.get_logger().info(
+                f"triggers wait for signals {sorted(self.core.missing)} (moment_front/rear "
+                f"come from monitor_node's tipover margins)")
         if fired:
             for n in fired:
                 self.get_logger().info(f"trigger {n!r} fired at t = {t:.3f} s")
