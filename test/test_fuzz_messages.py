@@ -192,7 +192,7 @@ def test_malformed_samples_on_the_wire_never_escape_spin(wire, typename, kind):
         strategy = random_cdr
     got: list = []
     topic = f"/fuzz_{kind}_{typename.split('/')[-1].lower()}"
-    wire.create_subscription(msg_type, topic, got.append, 10)
+    sub = wire.create_subscription(msg_type, topic, got.append, 10)
     pub = wire.create_publisher(msg_type, topic, 10)
     raw_writer = _RawWriter(pub, msg_type)
     counter = iter(range(1, 10 ** 6))
@@ -202,9 +202,22 @@ def test_malformed_samples_on_the_wire_never_escape_spin(wire, typename, kind):
     @given(strategy)
     def check(raw):
         k = next(counter)
-        accepted.append(raw_writer.write(raw))
+        try:  # the oracle: does this sample, as the writer pads it to 4 bytes, decode?
+            msg_type.deserialize(raw.ljust((len(raw) + 3) & ~3, b"\0"))
+            decodes = True
+        except Exception:  # noqa: BLE001 - any decoding failure counts
+            decodes = False
+        n_got, n_dropped = len(got), sub.dropped
+        ok = raw_writer.write(raw)
+        accepted.append(ok)
         pub.publish(make_valid(msg_type, k))
         _spin_until_marker(wire, got, k)
+        if not ok:  # refused at the writer: nothing but the marker arrives
+            assert (len(got), sub.dropped) == (n_got + 1, n_dropped)
+        elif decodes:  # delivered as a message, then the marker
+            assert (len(got), sub.dropped) == (n_got + 2, n_dropped)
+        else:  # dropped and counted by the subscription, the marker still arrives
+            assert (len(got), sub.dropped) == (n_got + 1, n_dropped + 1)
 
     check()
     if kind == "well_formed":
@@ -215,7 +228,7 @@ def test_a_joint_state_with_a_non_utf8_frame_id_does_not_stop_the_subscriber(wir
     # What a C++ node may publish (std::string is bytes): frame_id b"\xff".
     js = rt.get_message("sensor_msgs/msg/JointState")
     got: list = []
-    wire.create_subscription(js, "/fuzz_utf8", got.append, 10)
+    sub = wire.create_subscription(js, "/fuzz_utf8", got.append, 10)
     pub = wire.create_publisher(js, "/fuzz_utf8", 10)
     w = _Cdr()
     w.header(1, 2, b"\xff")
@@ -226,6 +239,7 @@ def test_a_joint_state_with_a_non_utf8_frame_id_does_not_stop_the_subscriber(wir
     pub.publish(js(name=["ok"], position=[7.0]))
     _spin_until_marker(wire, got, 7)
     assert [list(m.position) for m in got] == [[7.0]]
+    assert sub.dropped == 1  # the bad one is counted, not delivered
 
 
 # ---------------------------------------------------------------------------------------

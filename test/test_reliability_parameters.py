@@ -43,7 +43,7 @@ def params_file(tmp_path, body: str, name: str = "params.yaml"):
     return p
 
 
-def error_lines(stderr: str, node: str) -> list[str]:
+def error_lines(stderr: str) -> list[str]:
     """stderr lines other than the seam's one-off 'runtime: embedded' notice."""
     return [ln for ln in stderr.strip().splitlines() if not ln.startswith("[loglo_ros.ros]")]
 
@@ -75,7 +75,7 @@ def test_a_bad_params_file_stops_the_node_with_one_line_and_status_2(tmp_path, m
     r = run_node(module, ["--params-file", str(p)], tmp_path, request.node.name)
     assert "Traceback" not in r.stderr, r.stderr
     assert r.returncode == 2, r.stderr
-    lines = error_lines(r.stderr, module)
+    lines = error_lines(r.stderr)
     assert len(lines) == 1, r.stderr
     for part in named:
         assert part in lines[0], lines[0]
@@ -87,7 +87,7 @@ def test_a_params_file_that_does_not_parse_names_the_file(tmp_path, request):
                  request.node.name)
     assert "Traceback" not in r.stderr, r.stderr
     assert r.returncode == 2, r.stderr
-    lines = error_lines(r.stderr, "sim_node")
+    lines = error_lines(r.stderr)
     assert len(lines) == 1 and str(p) in lines[0], r.stderr
 
 
@@ -96,7 +96,7 @@ def test_a_wrong_type_on_the_command_line_is_refused_naming_the_parameter(tmp_pa
                  request.node.name)
     assert "Traceback" not in r.stderr, r.stderr
     assert r.returncode == 2, r.stderr
-    lines = error_lines(r.stderr, "sim_node")
+    lines = error_lines(r.stderr)
     assert len(lines) == 1 and "real_time_factor" in lines[0], r.stderr
 
 
@@ -105,7 +105,7 @@ def test_an_unknown_ros_argument_is_refused_naming_it(tmp_path, request):
                  request.node.name)
     assert "Traceback" not in r.stderr, r.stderr
     assert r.returncode == 2, r.stderr
-    lines = error_lines(r.stderr, "monitor_node")
+    lines = error_lines(r.stderr)
     assert len(lines) == 1 and "--frobnicate" in lines[0], r.stderr
 
 
