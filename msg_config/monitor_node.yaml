@@ -35,10 +35,15 @@
     stale_periods: 3
     # A header stamp more than this (s) ahead of the node's clock is rejected as bad input.
     max_future_stamp: 0.5
+    # Depth of the joint_states subscription queue (samples): 50 ms of input at 1 kHz, so a
+    # monitor that is not scheduled for a few milliseconds loses nothing on reliable QoS.
+    input_queue_depth: 50
     # Window (s) of the least-squares polynomial differentiator that estimates the joint
-    # accelerations from the joint-state positions (10 samples at 100 Hz). Assumption: short
-    # against the arm's motions (about 1 s), long enough to smooth 100 Hz quantisation.
-    accel_filter_window: 0.1
+    # accelerations from the joint-state positions (4 samples at 100 Hz). Measured: replaying
+    # the offline case-1 run through the monitor, the median M_f error is 14 kN m with a 0.1 s
+    # window, 3.5 kN m with 0.05 s and 0.8 kN m with 0.03 s; 0.04 s keeps some smoothing of a
+    # real machine's encoder noise while the error stays a few kN m.
+    accel_filter_window: 0.04
     # diagnostic_msgs/DiagnosticStatus.hardware_id and the /diagnostics period (s).
     hardware_id: cat215b
     diagnostic_period: 1.0

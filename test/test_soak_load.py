@@ -51,9 +51,9 @@ def test_sim_and_monitor_soak_without_memory_growth(tmp_path):
     assert r.exit_codes == {"sim_node": None, "monitor_node": None}  # both still running
     assert r.margins > 50 * duration  # the monitor kept assessing (100 Hz from the sim)
     assert r.longest_gap < 1.0, f"the monitor went quiet for {r.longest_gap:.2f} s"
-    for name in ("sim_node", "monitor_node"):
-        growth = r.growth_kib(name)
-        assert growth < RSS_CEILING_KIB, f"{name} grew {growth / 1024:.2f} MiB"
+    growth = {name: r.growth_kib(name) for name in ("sim_node", "monitor_node")}
+    too_much = {n: f"{g / 1024:.2f} MiB" for n, g in growth.items() if g >= RSS_CEILING_KIB}
+    assert not too_much, f"RSS grew by {too_much} in {duration:g} s"
 
 
 def test_sim_reports_deadline_misses_in_diagnostics_under_cpu_load(tmp_path):

@@ -117,7 +117,7 @@ class MonitorNode(ros.Node):
         p("warning_margin_rear", 50000.0)
         p("hysteresis", 10000.0)
         p("tilt_deadband", 0.0087)
-        p("accel_filter_window", 0.1)
+        p("accel_filter_window", 0.04)
         p("max_future_stamp", 0.5)
         p("hardware_id", "cat215b")
         p("diagnostic_period", 1.0)
