@@ -122,17 +122,25 @@ def _join(key: str, name: str) -> str:
     return f"{key}.{name}" if key else name
 
 
-def _record_lines(node: yaml.Node, prefix: str, lines: dict[str, int]) -> None:
+def _record_lines(node: yaml.Node, prefix: str, lines: dict[str, int], file: str | None) -> None:
+    """Record the line of every key; a key given twice in one mapping is an error."""
     if isinstance(node, yaml.MappingNode):
+        seen: dict[str, int] = {}
         for knode, vnode in node.value:
-            k = _join(prefix, str(knode.value))
-            lines[k] = knode.start_mark.line + 1
-            _record_lines(vnode, k, lines)
+            name = str(knode.value)
+            k = _join(prefix, name)
+            line = knode.start_mark.line + 1
+            if name in seen:
+                raise ConfigError(f"duplicate key (first given on line {seen[name]})",
+                                  file=file, key=k, line=line)
+            seen[name] = line
+            lines[k] = line
+            _record_lines(vnode, k, lines, file)
     elif isinstance(node, yaml.SequenceNode):
         for i, item in enumerate(node.value):
             k = f"{prefix}[{i}]"
             lines[k] = item.start_mark.line + 1
-            _record_lines(item, k, lines)
+            _record_lines(item, k, lines, file)
 
 
 def loads_yaml(text: str, *, file: str | None = None) -> tuple[Any, Source]:
@@ -150,7 +158,7 @@ def loads_yaml(text: str, *, file: str | None = None) -> tuple[Any, Source]:
         raise ConfigError("invalid YAML: nested too deeply", file=file) from exc
     if node is not None:
         try:
-            _record_lines(node, "", src.lines)
+            _record_lines(node, "", src.lines, file)
         except RecursionError as exc:
             raise ConfigError("invalid YAML: nested too deeply", file=file) from exc
     return data, src
@@ -163,4 +171,8 @@ def load_yaml(path: str | Path) -> tuple[Any, Source]:
         text = p.read_text(encoding="utf-8")
     except OSError as exc:
         raise ConfigError(f"cannot read file: {exc.strerror or exc}", file=str(p)) from exc
+    except UnicodeDecodeError as exc:
+        line = p.read_bytes()[: exc.start].count(b"\n") + 1
+        raise ConfigError(f"not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at offset "
+                          f"{exc.start})", file=str(p), line=line) from exc
     return loads_yaml(text, file=str(p))

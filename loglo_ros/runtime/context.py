@@ -9,11 +9,12 @@ the parsed global ``--ros-args``, the graph cache behind ``count_publishers`` an
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 import threading
 import weakref
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 from cyclonedds.builtin import (
@@ -28,7 +29,7 @@ from cyclonedds.topic import Topic
 
 from loglo_ros.runtime.arguments import RosArguments, parse_ros_args
 from loglo_ros.runtime.discovery import DiscoverySettings, cyclone_config, settings_from_env
-from loglo_ros.runtime.errors import NotInitializedError
+from loglo_ros.runtime.errors import NotInitializedError, SecurityUnavailableError
 from loglo_ros.runtime.logging import LoggerRegistry
 from loglo_ros.runtime.messages import get_message, typestore
 from loglo_ros.runtime.qos import DurabilityPolicy, QoSProfile, to_dds_qos
@@ -112,6 +113,25 @@ class _Graph:
             delete_entity(r)
 
 
+def _check_security(env: Mapping[str, str]) -> None:
+    """Fail closed as rcl does when DDS security is required but cannot be set up.
+
+    ``ROS_SECURITY_ENABLE=true`` with ``ROS_SECURITY_STRATEGY=Enforce`` is refused (the
+    embedded runtime has no DDS Security plugins); with any other strategy (Permissive, the
+    default) rcl runs unsecured with a warning, and so do we.
+    """
+    if env.get("ROS_SECURITY_ENABLE", "").strip().lower() != "true":
+        return
+    strategy = env.get("ROS_SECURITY_STRATEGY", "Permissive").strip()
+    if strategy == "Enforce":
+        raise SecurityUnavailableError(
+            "ROS_SECURITY_ENABLE=true with ROS_SECURITY_STRATEGY=Enforce, but the embedded "
+            "runtime has no DDS Security plugins: refusing to start unprotected (run under "
+            "rclpy with SROS2, see docs/security.md, or unset ROS_SECURITY_ENABLE)")
+    sys.stderr.write("[WARN] ROS_SECURITY_ENABLE=true but the embedded runtime has no DDS "
+                     "Security plugins; running unsecured (ROS_SECURITY_STRATEGY=Permissive)\n")
+
+
 class Context:
     """rclpy.context.Context: ``init``, ``ok``, ``shutdown``, ``try_shutdown``."""
 
@@ -137,6 +157,7 @@ class Context:
         with self._lock:
             if self._ok or not self._finalized:
                 raise RuntimeError("Context.init() must only be called once")
+            _check_security(os.environ)
             settings = settings_from_env()
             if domain_id is not None:
                 settings = DiscoverySettings(int(domain_id), settings.range,

@@ -69,3 +69,12 @@ class ParameterUninitializedException(ParameterException):
     def __init__(self, name: str) -> None:
         super().__init__(f"The parameter {name!r} is not initialized")
         self.name = name
+
+
+class SecurityUnavailableError(RuntimeError):
+    """DDS security is required but the embedded runtime cannot provide it.
+
+    ``ROS_SECURITY_ENABLE=true`` with strategy Enforce asks for DDS security, and the
+    ``cyclonedds`` wheel ships no DDS Security plugins. rcl refuses to start a node in that
+    case; so do we, rather than run the valve topics unprotected.
+    """
