@@ -99,6 +99,11 @@ _BASE_RULES: dict[str, Rule] = {
 }
 
 
+# The diagnostics stay WARN this long (wall s) after the last missed publish deadline, so a
+# monitoring tool polling /diagnostics sees an intermittent overload, not only a lucky instant.
+_MISS_WARN_HOLD = 10.0
+
+
 class SimNode(ros.Node):
     """The live simulator node (parameters in ``msg_config/sim_node.yaml``)."""
 
@@ -191,6 +196,8 @@ class SimNode(ros.Node):
                                  qos(ros, tp.SIM_RESET))
         self.updater = Updater(self.get_name(), self._publish_diagnostics,
                                period=diag_period, hardware_id=hardware_id)
+        self._slips_reported = 0
+        self._last_miss_wall = -math.inf
         self.updater.add("simulator", self._diagnose)
         self._publish_phase(self.last_valid.phase.value)
         if not self.start_on_command:
@@ -499,6 +506,15 @@ class SimNode(ros.Node):
                                                f"clamped to [-1, 1]")
         if self.payload_issues:
             stat.merge_summary(Level.WARN, f"{self.payload_issues} bad payload messages")
+        now = time.monotonic()
+        if self.pacer.slips != self._slips_reported:
+            self._slips_reported = self.pacer.slips
+            self._last_miss_wall = now
+        if now - self._last_miss_wall < _MISS_WARN_HOLD:
+            stat.merge_summary(Level.WARN, f"publish deadlines missed ({self.pacer.slips} in all, "
+                                           f"the last {now - self._last_miss_wall:.1f} s ago): "
+                                           f"simulated time slipped {self.pacer.slipped:.3f} s "
+                                           f"behind real time")
         stat.add("fault", self.fault or "")
         stat.add("sim_time", t)
         stat.add("phase", st.phase.value)
@@ -506,6 +522,7 @@ class SimNode(ros.Node):
         stat.add("real_time_factor", self.rtf)
         stat.add("ticks", self.ticks)
         stat.add("sim_time_slipped", self.pacer.slipped)
+        stat.add("deadline_misses", self.pacer.slips)
         stat.add("real_time_factor_achieved", self.pacer.achieved_rtf(time.monotonic()))
         for c, ch in self.channels.items():
             stat.add(f"{c}_command", ch.effective(t))
