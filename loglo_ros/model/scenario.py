@@ -285,16 +285,10 @@ _TOP_OPTIONAL = ("name", "description", "machine", "slope", "slope_deg", "hydrau
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario file; raises :class:`ConfigError` (file, key, line).
 
-    Any file gives either a scenario or a ConfigError: bytes that are not UTF-8 and nesting
-    too deep for the YAML parser are reported as such.
+    Any file gives either a scenario or a ConfigError: :func:`load_yaml` reports bytes that
+    are not UTF-8, duplicate keys and nesting too deep for the YAML parser.
     """
-    try:
-        data, src = load_yaml(path)
-    except UnicodeDecodeError as exc:
-        raise ConfigError(f"not UTF-8 text (byte {exc.start}: {exc.reason})",
-                          file=str(path)) from None
-    except RecursionError:
-        raise ConfigError("nesting too deep to parse", file=str(path)) from None
+    data, src = load_yaml(path)
     return scenario_from_mapping(data, src, base_dir=Path(path).resolve().parent,
                                  default_name=Path(path).stem)
 
