@@ -79,3 +79,15 @@ def test_readme_holds_one_test_command_for_ci():
 def test_readme_gives_the_two_set_up_commands():
     assert "python3 -m venv .venv && .venv/bin/pip install . && .venv/bin/loglo-ros demo" in README
     assert '.venv/bin/pip install ".[test]"' in README
+
+
+def test_the_readme_scenario_example_is_a_valid_scenario(tmp_path):
+    from loglo_ros.model.scenario import load_scenario
+
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    block = text.split("```yaml\n", 1)[1].split("```", 1)[0]
+    f = tmp_path / "readme_example.yaml"
+    f.write_text(block, encoding="utf-8")
+    sc = load_scenario(f)
+    assert sc.name == "my_case" and sc.duration == 20.0
+    assert sc.payload_mass == 5000.0
