@@ -31,10 +31,12 @@ commands:
     interp: linear
     points: [[0.0, 0.0], [2.5, 0.0], [2.8, 1.0]]
 triggers:
-  # The dumping position: the boom stops at level and the stick at full reach.
+  # The dumping position: the boom stops at level and the stick at full reach. The boom lever
+  # is let back over 1.5 s (with 0.5 s the damped arm's stop kicked the base over at 5 deg/s
+  # and the curl-in could not catch it before 13-14 deg).
   - name: boom_level
     when: {boom_angle_deg: {below: 0.0}}
-    commands: {boom: {interp: linear, points: [[0.0, -0.45], [0.5, 0.0]]}}
+    commands: {boom: {interp: linear, points: [[0.0, -0.45], [1.5, 0.0]]}}
   - name: stick_out
     when: {stick_angle_deg: {above: -3.0}}
     commands: {stick: {interp: linear, points: [[0.0, 1.0], [0.3, 0.0]]}}

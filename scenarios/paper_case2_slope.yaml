@@ -17,7 +17,7 @@ initial:
   stick_angle_deg: -40.0
   # Section 5: "picks up a 4000 kg load". Assumption: the grapple already holds it at
   # t = 0 (the chambers start at the pressures that hold it); a load gripped in one instant
-  # at run time would set the undamped arm bouncing on its oil columns.
+  # at run time would set the arm bouncing on its oil columns (decaying over 1-2 s).
   payload_mass: 4000.0
 commands:
   # Assumption: the operator lifts with the boom, the lever pushed to full over 2 s from

@@ -82,10 +82,10 @@ def test_case2_tips_on_the_slope_drops_the_load_near_15deg_and_recovers(runs):
     assert set(m[t < drop[0]["t"]]) == {4000.0} and set(m[t > drop[0]["t"]]) == {0.0}
 
 
-def test_fast_swing_up_without_load_tips_over_the_rear_edge(runs):
+def test_fast_swing_up_into_the_end_stop_tips_clearly_over_the_rear_edge(runs):
     s = runs["rear_tip_swing_up"]["summary"]
     assert s["tipped"] and s["tip_edge"] == "rear"
-    assert s["max_rearward_tilt_rad"] < 0.0
+    assert s["max_rearward_tilt_rad"] < -math.radians(0.5)
     assert s["max_forward_tilt_rad"] == 0.0
     assert s["final_phase"] == "stable"
 

@@ -43,14 +43,40 @@ def case1_states(machine):
     return sim, states
 
 
+def _without_leakage(machine):
+    import dataclasses
+
+    h = machine.hydraulics
+    circ = {n: dataclasses.replace(getattr(h, n), cylinder=dataclasses.replace(
+        getattr(h, n).cylinder, leakage=0.0)) for n in ("boom", "stick")}
+    return dataclasses.replace(machine, hydraulics=dataclasses.replace(h, **circ))
+
+
 def test_a_stable_pose_stays_at_rest_with_neutral_valves(machine):
-    sim = Simulator(machine, boom_angle=D(40), stick_angle=D(-110), payload_mass=2000.0)
+    sim = Simulator(_without_leakage(machine), boom_angle=D(40), stick_angle=D(-110),
+                    payload_mass=2000.0)
     s0 = sim.state
     s = sim.advance_to(3.0)
     assert s.phase is Phase.STABLE and sim.events == []
     assert abs(s.boom_angle - s0.boom_angle) < 1e-6
     assert abs(s.stick_angle - s0.stick_angle) < 1e-6
     assert abs(s.boom_p_in - s0.boom_p_in) < 1e3  # Pa
+
+
+def test_a_stable_pose_creeps_at_the_piston_leakage_rate(machine):
+    """With the shipped leakage the held arm sinks at the rate leak_drift_speed predicts."""
+    from loglo_ros.model.hydraulics import cylinder_kinematics, leak_drift_speed
+
+    sim = Simulator(machine, boom_angle=D(40), stick_angle=D(-110), payload_mass=2000.0)
+    s0 = sim.state
+    s = sim.advance_to(3.0)
+    assert s.phase is Phase.STABLE and sim.events == []
+    c = machine.hydraulics.boom.cylinder
+    X, arm = cylinder_kinematics(c, D(40))
+    predicted = leak_drift_speed(c, X, s0.boom_p_in, s0.boom_p_out) / arm * 3.0  # rad
+    assert predicted < 0.0
+    assert s.boom_angle - s0.boom_angle == pytest.approx(predicted, rel=0.1)
+    assert abs(s.boom_angle - s0.boom_angle) < 1e-4   # 20 um of piston in 3 s
 
 
 @pytest.mark.parametrize("slope", [0.0, D(-20.0)])
@@ -336,3 +362,30 @@ def test_the_pivot_edge_lifting_too_is_reported_as_both_lift(machine):
     kinds = [e.kind for e in sim.events]
     assert kinds[-1] == "both_lift" and s.phase is Phase.BOTH_LIFT
     assert "overturn" not in kinds
+
+
+def test_a_relaunched_lsoda_takes_the_same_steps_as_a_new_one(machine):
+    """The LSODA reuse (the memory-leak fix) changes nothing but the allocation."""
+    from loglo_ros.model.hybrid import Tolerances
+
+    def drive(reuse):
+        sim = Simulator(machine, boom_angle=D(40), stick_angle=D(-110), payload_mass=2000.0,
+                        tolerances=Tolerances(reuse_solver=reuse))
+        out = []
+        for k in range(1, 151):   # a new command every 10 ms: a solver restart per tick
+            sim.set_command(boom=0.6 * math.sin(0.05 * k), stick=0.9 * math.cos(0.07 * k))
+            out.append(sim.advance_to(0.01 * k))
+        return sim, out
+
+    a, sa = drive(True)
+    b, sb = drive(False)
+    assert a.nfev == b.nfev
+    for x, y in zip(sa, sb, strict=True):
+        assert (x.boom_angle, x.stick_angle, x.boom_p_in, x.stick_p_out, x.stick_rate) == \
+            (y.boom_angle, y.stick_angle, y.boom_p_in, y.stick_p_out, y.stick_rate)
+    assert abs(sa[-1].boom_angle - D(40)) > 0.01   # it did move
+    # a copy gets its own solver: advancing it leaves the original's solver alone
+    c = a.copy()
+    assert c._lsoda is None or c._lsoda[0] is not a._lsoda[0]
+    c.advance_to(1.6)
+    assert a.advance_to(1.6).boom_angle == b.advance_to(1.6).boom_angle

@@ -1,3 +1,4 @@
+import dataclasses
 import math
 from pathlib import Path
 
@@ -14,7 +15,9 @@ from loglo_ros.model.hydraulics import (
     cylinder_kinematics,
     derivatives,
     end_stop_force,
+    hydraulic_stiffness,
     hydraulics_from_mapping,
+    leak_drift_speed,
     reg_root,
     reg_root_slope,
     stall_torque,
@@ -130,10 +133,20 @@ def test_neutral_spool_at_rest_holds_pressures_and_bypasses_the_pump(hyd, name):
     P_i, P_o = steady_state_pressures(p, hyd, q, tau)
     fl = circuit_flows(p, hyd, q, 0.0, 0.0, P_i, P_o)
     assert fl.Q_e == pytest.approx(hyd.Q_pump, rel=1e-9)
-    assert fl.Q_net_i == 0.0 and fl.Q_net_o == 0.0
+    # closed ports: the only chamber flow is the leak across the piston, head -> rod
+    c = p.cylinder
+    assert fl.Q_leak == c.leakage * (P_i - P_o) and c.leakage > 0.0
+    assert fl.Q_net_i == -fl.Q_leak and fl.Q_net_o == fl.Q_leak
     dP_i, dP_o, ds, tau_out, P_s = circuit_derivatives(p, hyd, q, 0.0, 0.0, P_i, P_o, 0.0)
-    assert (dP_i, dP_o, ds) == (0.0, 0.0, 0.0)
+    V_i = c.dead_volume + c.A_i * fl.X
+    V_o = c.dead_volume + c.A_o * (c.stroke - fl.X)
+    assert dP_i == pytest.approx(-hyd.beta / V_i * fl.Q_leak, rel=1e-12)
+    assert dP_o == pytest.approx(hyd.beta / V_o * fl.Q_leak, rel=1e-12)
+    assert ds == 0.0
     assert tau_out == pytest.approx(tau, rel=1e-12)
+    # without the leak the closed chambers hold their pressures exactly
+    tight = dataclasses.replace(p, cylinder=dataclasses.replace(c, leakage=0.0))
+    assert circuit_derivatives(tight, hyd, q, 0.0, 0.0, P_i, P_o, 0.0)[:3] == (0.0, 0.0, 0.0)
     assert P_s == pytest.approx(fl.P_s) and hyd.P_tank < P_s < 1e6
 
 
@@ -172,7 +185,8 @@ def test_rhs_agrees_with_flow_diagnostics_and_continuity(hyd):
         assert dP_o == pytest.approx(hyd.beta / V_o * n_o * _fade(hyd, P_o, n_o), rel=1e-7,
                                      abs=1e-3)
         assert tau == pytest.approx(fl.F * fl.moment_arm, rel=1e-12)
-        assert fl.F == pytest.approx(P_i * c.A_i - P_o * c.A_o + fl.F_stop, rel=1e-12)  # (15)
+        assert fl.F == pytest.approx(P_i * c.A_i - P_o * c.A_o + fl.F_stop   # (15) + friction
+                                     - c.friction * fl.Xdot, rel=1e-12)
         assert P_s == pytest.approx(fl.P_s)
 
 
@@ -219,9 +233,12 @@ def test_moving_piston_with_closed_valve_compresses_the_right_chamber(hyd):
 def test_positive_command_increases_the_joint_angle_and_negative_decreases_it(hyd, name, q0):
     p = getattr(hyd, name)
     P_i, P_o = steady_state_pressures(p, hyd, q0, RIGS[name][1] * math.cos(q0))
-    dP_i, dP_o, _, _, _ = circuit_derivatives(p, hyd, q0, 0.0, 1.0, P_i, P_o, 1.0)
+    # the valve's own directions, without the piston leak (which feeds the rod side a little
+    # whatever the spool; it has its own test)
+    tight = dataclasses.replace(p, cylinder=dataclasses.replace(p.cylinder, leakage=0.0))
+    dP_i, dP_o, _, _, _ = circuit_derivatives(tight, hyd, q0, 0.0, 1.0, P_i, P_o, 1.0)
     assert dP_i > 0 and dP_o <= 0           # s > 0 feeds the head and drains the rod
-    dP_i, dP_o, _, _, _ = circuit_derivatives(p, hyd, q0, 0.0, -1.0, P_i, P_o, -1.0)
+    dP_i, dP_o, _, _, _ = circuit_derivatives(tight, hyd, q0, 0.0, -1.0, P_i, P_o, -1.0)
     assert dP_o > 0 and dP_i < 0            # s < 0 feeds the rod and drains the head
     up = rig_run(hyd, name, q0, lambda t: 1.0, 1.0)
     down = rig_run(hyd, name, q0, lambda t: -1.0, 1.0)
@@ -376,3 +393,85 @@ def test_impossible_mounting_triangle_is_rejected():
     with pytest.raises(ConfigError) as exc:
         _load(bad)
     assert exc.value.key == "hydraulics.boom.cylinder.retracted_length"
+
+
+# -- damping: viscous friction and leakage ---------------------------------------------------
+def _ring(hyd, name, p, q0, qd0, t_end):
+    """The one-joint rig at neutral spool, released at q0 with rate qd0: (t, qd) samples."""
+    inertia, mgl = RIGS[name]
+    P_i, P_o = steady_state_pressures(p, hyd, q0, mgl * math.cos(q0))
+
+    def rhs(t, y):
+        q, qd, Pi, Po, s = y
+        dP_i, dP_o, ds, tau, _ = circuit_derivatives(p, hyd, q, qd, s, Pi, Po, 0.0)
+        return [qd, (tau - mgl * math.cos(q)) / inertia, dP_i, dP_o, ds]
+
+    t = np.linspace(0.0, t_end, 20001)
+    sol = solve_ivp(rhs, (0.0, t_end), [q0, qd0, P_i, P_o, 0.0], method="LSODA", rtol=1e-9,
+                    atol=[1e-10, 1e-9, 1e-2, 1e-2, 1e-9], t_eval=t)
+    return sol.t, sol.y[1]
+
+
+def _peaks(v):
+    i = np.flatnonzero((v[1:-1] > v[:-2]) & (v[1:-1] >= v[2:]) & (v[1:-1] > 0.0)) + 1
+    return v[i]
+
+
+@pytest.mark.parametrize("name, q0", [("boom", 0.0), ("stick", -1.0)])
+def test_damped_arm_rings_down_at_neutral_spool_after_a_step(hyd, name, q0):
+    """A velocity step on the loaded joint decays with the decrement the friction predicts."""
+    p = getattr(hyd, name)
+    c = p.cylinder
+    X, arm = cylinder_kinematics(c, q0)
+    m_eff = RIGS[name][0] / arm ** 2
+    w_h = math.sqrt(hydraulic_stiffness(c, hyd, X) / m_eff)
+    zeta = c.friction / (2.0 * math.sqrt(hydraulic_stiffness(c, hyd, X) * m_eff))
+    assert 0.05 < zeta < 0.4 and 5.0 < w_h < 60.0       # the machine file's design range
+    _, v = _ring(hyd, name, p, q0, 0.02, 8 * 2 * math.pi / w_h)
+    pk = _peaks(v)
+    assert len(pk) >= 3
+    delta = math.log(pk[0] / pk[1])                   # logarithmic decrement per period
+    assert delta > 0.3
+    assert delta == pytest.approx(2 * math.pi * zeta / math.sqrt(1 - zeta ** 2), rel=0.25)
+    # without the friction the oil column rings on (it is the friction that damps)
+    loose = dataclasses.replace(p, cylinder=dataclasses.replace(c, friction=0.0))
+    _, v0 = _ring(hyd, name, loose, q0, 0.02, 8 * 2 * math.pi / w_h)
+    pk0 = _peaks(v0)
+    assert math.log(pk0[0] / pk0[1]) < 0.05
+
+
+def test_friction_opposes_the_motion_and_does_no_positive_work(hyd):
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        name = "boom" if rng.random() < 0.5 else "stick"
+        p = getattr(hyd, name)
+        c = p.cylinder
+        q = rng.uniform(-0.5, 0.5) if name == "boom" else rng.uniform(-2.0, 0.0)
+        qd = rng.uniform(-1.0, 1.0)
+        P_i, P_o, s = rng.uniform(1e5, 2.5e7), rng.uniform(1e5, 2.5e7), rng.uniform(-1, 1)
+        fl = circuit_flows(p, hyd, q, qd, s, P_i, P_o)
+        assert fl.F_friction == pytest.approx(-c.friction * fl.Xdot, rel=1e-12)
+        assert fl.F_friction * fl.Xdot <= 0.0              # power of the friction
+        tau = circuit_derivatives(p, hyd, q, qd, s, P_i, P_o, 0.0)[3]
+        tau_still = circuit_derivatives(p, hyd, q, 0.0, s, P_i, P_o, 0.0)[3]
+        assert (tau - tau_still) * qd <= 0.0
+        assert tau - tau_still == pytest.approx(-c.friction * fl.moment_arm ** 2 * qd,
+                                                rel=1e-9, abs=1e-6)
+
+
+def test_a_held_load_creeps_at_the_stated_leakage_rate(hyd):
+    """Closed ports, 21 MPa: oil leaks head -> rod; the boom sinks at leak_drift_speed."""
+    p = hyd.boom
+    c = p.cylinder
+    inertia, mgl = RIGS["boom"]
+    q0 = 0.0
+    P_i, P_o = steady_state_pressures(p, hyd, q0, mgl)
+    X0, arm = cylinder_kinematics(c, q0)
+    v_pred = leak_drift_speed(c, X0, P_i, P_o)
+    assert -2e-5 < v_pred < 0.0                       # a few um/s (machine file: about 5)
+    t, v = _ring(hyd, "boom", p, q0, 0.0, 20.0)
+    Xdot = v[t > 10.0] * arm                          # once the start transient has decayed
+    assert np.mean(Xdot) == pytest.approx(v_pred, rel=0.05)
+    # the flows still balance: what leaves the head enters the rod side
+    fl = circuit_flows(p, hyd, q0, 0.0, 0.0, P_i, P_o)
+    assert fl.Q_net_i + fl.Q_net_o == 0.0 and fl.Q_e == pytest.approx(hyd.Q_pump)

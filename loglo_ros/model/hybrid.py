@@ -88,7 +88,9 @@ class Tolerances:
     (rad, rad/s, Pa, spool -); max_step: s, the longest step (bounds how close two guard
     crossings may be and still be seen); method: a scipy ``OdeSolver`` name; event_xtol: s,
     the root-finding tolerance of an event time; past_event: s, the first probe "just past" an
-    event (grown x10 until the guard has strictly changed sign).
+    event (grown x10 until the guard has strictly changed sign); restart_step: s, the cap on
+    the first step after a restart; reuse_solver: relaunch one LSODA object per simulator
+    instead of building one per segment (scipy 1.17's LSODA leaks about 2.6 KiB per object).
     """
 
     rtol: float = 1e-6
@@ -101,6 +103,7 @@ class Tolerances:
     event_xtol: float = 1e-12
     past_event: float = 1e-10
     restart_step: float = 1e-3
+    reuse_solver: bool = True
 
     def atol(self, n: int) -> np.ndarray:
         """The absolute tolerance vector for a state of length ``n`` (6 or 12)."""
@@ -578,6 +581,7 @@ class Simulator:
         self._y = y
         self._pieces: list[_Piece] = []
         self._solver: Any = None
+        self._lsoda: tuple[Any, list[Any]] | None = None  # reusable LSODA and its RHS box
         self._guards: list[_Guard] = []
         self._g_old: list[float] = []
         self._breaks: list[float] = []       # future times where inputs jump, sorted
@@ -713,6 +717,7 @@ class Simulator:
         other._consumed_breaks = list(self._consumed_breaks)
         other._y = self._y.copy()
         other._pieces = [copy.copy(p) for p in self._pieces]
+        other._lsoda = None  # never share a solver object between copies
         other._restart_here()
         return other
 
@@ -816,14 +821,12 @@ class Simulator:
         t_bound = self._breaks[0] if self._breaks else t + 1.0e6
         fun = _rhs(phase, self._ctx, self._inp)
         counted = self._counting(fun)
-        cls = _METHODS[self.tol.method]
-        kw = {}
+        first_step = None
         if self._last_h is not None and self.tol.restart_step:
             # restart with the step size the last segment ended with (capped): saves the
             # solver's cautious start after every input change of a live run
-            kw["first_step"] = min(self._last_h, self.tol.restart_step, t_bound - t)
-        self._solver = cls(counted, t, y, t_bound, max_step=self.tol.max_step,
-                           rtol=self.tol.rtol, atol=self.tol.atol(len(y)), **kw)
+            first_step = min(self._last_h, self.tol.restart_step, t_bound - t)
+        self._solver = self._launch(counted, t, y, t_bound, first_step)
         self._g_old = [g.fn(t, y) for g in self._guards]
         self._pieces.append(_Piece(t, t, phase, self._inp, None, y.copy()))
         # a trigger that already holds fires now
@@ -831,6 +834,34 @@ class Simulator:
             if g.kind == "trigger" and g.fn(t, y) > 0.0:
                 self._fire_trigger(g.trigger, t, y)
                 return
+
+    def _launch(self, fun: Callable[[float, np.ndarray], np.ndarray], t: float, y: np.ndarray,
+                t_bound: float, first_step: float | None) -> Any:
+        """A solver for a new segment: a new scipy ``OdeSolver``, or the LSODA one relaunched.
+
+        scipy 1.17's LSODA leaks its work arrays (about 2.6 KiB) at every initial call, i.e.
+        every new LSODA object; a live node restarts the solver at every valve command. With
+        ``Tolerances.reuse_solver`` one LSODA object per simulator is relaunched instead
+        (:func:`_relaunch_lsoda`: the same work arrays, reset as a new object would have them;
+        the leaked reference then is to the same arrays, which do not grow). Relaunched and
+        new solvers take bit-identical steps (tested).
+        """
+        if self.tol.method == "LSODA" and self.tol.reuse_solver:
+            cached = self._lsoda
+            if cached is not None and cached[0].n == len(y):
+                cached[1][0] = fun
+                _relaunch_lsoda(cached[0], t, y, t_bound, first_step)
+                return cached[0]
+            box = [fun]
+            solver = LSODA(lambda tt, yy: box[0](tt, yy), t, y, t_bound,
+                           max_step=self.tol.max_step, rtol=self.tol.rtol,
+                           atol=self.tol.atol(len(y)),
+                           **({} if first_step is None else {"first_step": first_step}))
+            self._lsoda = (solver, box)
+            return solver
+        kw = {} if first_step is None else {"first_step": first_step}
+        return _METHODS[self.tol.method](fun, t, y, t_bound, max_step=self.tol.max_step,
+                                         rtol=self.tol.rtol, atol=self.tol.atol(len(y)), **kw)
 
     def _counting(self, fun: Callable[[float, np.ndarray], np.ndarray]
                   ) -> Callable[[float, np.ndarray], np.ndarray]:
@@ -1102,6 +1133,47 @@ class Simulator:
 _MOVING = (Phase.STABLE, Phase.TIP_FRONT, Phase.TIP_REAR)
 _NO_Y = np.zeros(0)  # y0 of a piece that has an interpolant (never read)
 _PROBES = (1e-3, 1e-2, 0.1, 0.25, 0.5, 0.75)
+
+
+def _relaunch_lsoda(solver: LSODA, t0: float, y0: np.ndarray, t_bound: float,
+                    first_step: float | None) -> None:
+    """Reset ``solver`` (scipy LSODA) to start at (t0, y0) as a new object would.
+
+    Uses scipy's private LSODA internals (``_lsoda_solver._integrator``: ``rwork``, ``iwork``,
+    ``state_doubles``, ``state_ints``, ``call_args``) in the layout of scipy 1.17's
+    ``scipy.integrate._ode.lsoda.reset``, but keeps the same arrays. Guarded by
+    ``test_a_relaunched_lsoda_takes_the_same_steps_as_a_new_one`` and
+    ``test_reliability_memory.py``.
+    """
+    ode = solver._lsoda_solver
+    it = ode._integrator
+    y0 = np.array(y0, dtype=float)
+    fs = 0.0 if first_step is None else float(first_step)
+    it.rwork.fill(0.0)
+    it.rwork[0] = t_bound  # tcrit, as LSODA.__init__ sets it
+    it.rwork[4] = fs
+    it.rwork[5] = it.max_step
+    it.rwork[6] = it.min_step
+    iw = it.iwork
+    iw.fill(0)
+    if it.ml is not None:
+        iw[0] = it.ml
+    if it.mu is not None:
+        iw[1] = it.mu
+    iw[4], iw[5], iw[6], iw[7], iw[8] = (it.ixpr, it.nsteps, it.max_hnil, it.max_order_ns,
+                                         it.max_order_s)
+    it.state_doubles.fill(0.0)
+    it.state_ints.fill(0)
+    it.call_args[3] = 1  # istate 1: a new problem
+    it.call_args[4] = it.rwork
+    it.success = 1
+    ode._y = y0
+    ode.t = t0
+    solver.t = t0
+    solver.y = y0.copy()
+    solver.t_old = None
+    solver.t_bound = t_bound
+    solver.status = "running"
 
 
 def _crossing(g: _Guard, a: float, b: float, t_old: float, t_new: float,

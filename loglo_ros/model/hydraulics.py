@@ -48,6 +48,20 @@ Square roots are regularised, ``root(dp) = dp / (dp^2 + dp_lam^2)^(1/4)``: odd, 
 to ``sign(dp) sqrt(|dp|)`` for ``|dp| >> dp_lam`` and linear (laminar) near zero, with bounded
 slope ``dp_lam^(-1/2)``, so the right-hand side is Lipschitz and never NaN.
 
+Damping (the paper models none; without it the loaded arm rings on its closed oil columns):
+
+- viscous friction in each cylinder, ``F_f = -friction * X_dot`` (N, ``friction`` in N s/m, a
+  total over the ``count`` cylinders): it always opposes the piston's motion, so its power
+  ``F_f X_dot = -friction X_dot^2 <= 0`` (it does no positive work). The value is an
+  *equivalent* viscous coefficient that lumps seal friction, hose-wall losses and the
+  structure's damping; the machine file states it and the damping ratio it gives;
+- laminar leakage across the piston, ``Q_leak = leakage * (P_i - P_o)`` (m^3/s, head -> rod),
+  which lets a held load creep slowly (:func:`leak_drift_speed`).
+
+The hydraulic stiffness of a cylinder with closed ports is
+``k_h = beta (A_i^2 / V_i + A_o^2 / V_o)`` (N/m, :func:`hydraulic_stiffness`); with the
+effective mass ``m_eff`` the joint's inertia carries at the piston, ``w_h = sqrt(k_h / m_eff)``.
+
 Cylinder end stops at ``X < 0`` and ``X > stroke``: a Hunt-Crossley spring-damper force
 ``F = max(0, delta (k + c delta_dot))`` on the penetration ``delta`` (continuous at contact).
 
@@ -78,6 +92,8 @@ class CylinderParams:
 
     Lengths m, areas m^2, volumes m^3, angle rad, stiffness N/m, Hunt-Crossley damping
     N s/m^2. ``A_i`` (head) and ``A_o`` (annulus) are totals over the ``count`` cylinders.
+    ``friction``: viscous friction coefficient, N s/m (total); ``leakage``: laminar leakage
+    across the piston, m^3/(s Pa) (total).
     """
 
     count: int
@@ -91,6 +107,8 @@ class CylinderParams:
     retracted_length: float
     stop_stiffness: float
     stop_damping: float
+    friction: float = 0.0
+    leakage: float = 0.0
     A_i: float = field(init=False)
     A_o: float = field(init=False)
 
@@ -183,6 +201,27 @@ def end_stop_force(c: CylinderParams, X: float, Xdot: float) -> float:
         f = d * (c.stop_stiffness + c.stop_damping * Xdot)
         return -f if f > 0.0 else 0.0
     return 0.0
+
+
+def hydraulic_stiffness(c: CylinderParams, h: HydraulicParams, X: float) -> float:
+    """Oil-column stiffness ``beta (A_i^2 / V_i + A_o^2 / V_o)`` (N/m) at extension ``X`` (m)."""
+    V_i = c.dead_volume + c.A_i * X
+    V_o = c.dead_volume + c.A_o * (c.stroke - X)
+    return h.beta * (c.A_i * c.A_i / V_i + c.A_o * c.A_o / V_o)
+
+
+def leak_drift_speed(c: CylinderParams, X: float, P_i: float, P_o: float) -> float:
+    """Piston speed (m/s) at which a load held by closed ports creeps through the leakage.
+
+    Quasi-static: the force ``P_i A_i - P_o A_o`` stays equal to the load, so
+    ``A_i dP_i = A_o dP_o`` with eqs. (13)-(14) and the leak ``Q = leakage (P_i - P_o)``
+    from head to rod give ``X_dot = -Q (A_i / V_i + A_o / V_o) / (A_i^2 / V_i + A_o^2 / V_o)``
+    (negative: the head side loses oil and the piston retracts when ``P_i > P_o``).
+    """
+    V_i = c.dead_volume + c.A_i * X
+    V_o = c.dead_volume + c.A_o * (c.stroke - X)
+    Q = c.leakage * (P_i - P_o)
+    return -Q * (c.A_i / V_i + c.A_o / V_o) / (c.A_i * c.A_i / V_i + c.A_o * c.A_o / V_o)
 
 
 def valve_areas(v: ValveParams, s: float) -> tuple[float, float, float, float, float]:
@@ -286,6 +325,7 @@ class CircuitFlows(NamedTuple):
     Q_port_o: float     # rod port relief -> tank
     Q_makeup_i: float   # tank -> head (anti-cavitation)
     Q_makeup_o: float   # tank -> rod (anti-cavitation)
+    Q_leak: float       # head -> rod across the piston (laminar leakage)
     Q_net_i: float      # net flow into the head chamber
     Q_net_o: float      # net flow into the rod chamber
     X: float            # cylinder extension, m
@@ -293,6 +333,7 @@ class CircuitFlows(NamedTuple):
     moment_arm: float   # dX/dq, m/rad
     F: float            # cylinder force incl. end stops, N (15)
     F_stop: float       # end-stop part of F, N
+    F_friction: float   # viscous friction part of F, N (opposes X_dot)
 
 
 def circuit_flows(p: CircuitParams, h: HydraulicParams, q: float, qdot: float, s: float,
@@ -323,10 +364,12 @@ def circuit_flows(p: CircuitParams, h: HydraulicParams, q: float, qdot: float, s
     X, dXdq = cylinder_kinematics(c, q)
     Xdot = dXdq * qdot
     F_stop = end_stop_force(c, X, Xdot)
-    F = P_i * c.A_i - P_o * c.A_o + F_stop
-    return CircuitFlows(P_s, Q_e, Q_PA, Q_PB, Q_AT, Q_BT, Q_rv, Q_pi, Q_po, Q_mi, Q_mo,
-                        Q_PA - Q_AT - Q_pi + Q_mi, Q_PB - Q_BT - Q_po + Q_mo,
-                        X, Xdot, dXdq, F, F_stop)
+    F_fr = -c.friction * Xdot
+    F = P_i * c.A_i - P_o * c.A_o + F_stop + F_fr
+    Q_lk = c.leakage * (P_i - P_o)
+    return CircuitFlows(P_s, Q_e, Q_PA, Q_PB, Q_AT, Q_BT, Q_rv, Q_pi, Q_po, Q_mi, Q_mo, Q_lk,
+                        Q_PA - Q_AT - Q_pi + Q_mi - Q_lk, Q_PB - Q_BT - Q_po + Q_mo + Q_lk,
+                        X, Xdot, dXdq, F, F_stop, F_fr)
 
 
 def circuit_derivatives(p: CircuitParams, h: HydraulicParams, q: float, qdot: float, s: float,
@@ -399,8 +442,9 @@ def circuit_derivatives(p: CircuitParams, h: HydraulicParams, q: float, qdot: fl
         V_i = 0.5 * c.dead_volume
     if V_o < 0.5 * c.dead_volume:
         V_o = 0.5 * c.dead_volume
-    ni = qi - c.A_i * Xdot
-    no = c.A_o * Xdot + qo
+    q_leak = c.leakage * (P_i - P_o)                                # across the piston
+    ni = qi - q_leak - c.A_i * Xdot
+    no = c.A_o * Xdot + qo + q_leak
     dP_i = h.beta / V_i * ni                                       # (13)
     dP_o = h.beta / V_o * no                                       # (14), qo = -Q_o
     # cavitation: an emptying chamber near the vapour pressure loses its stiffness
@@ -413,7 +457,7 @@ def circuit_derivatives(p: CircuitParams, h: HydraulicParams, q: float, qdot: fl
         x = P_o - h.P_vapour
         if x < 20.0 * band:
             dP_o *= -math.expm1(-x / band) if x > 0.0 else 0.0
-    F = P_i * c.A_i - P_o * c.A_o                                  # (15)
+    F = P_i * c.A_i - P_o * c.A_o - c.friction * Xdot              # (15) + friction
     if X < 0.0 or X > c.stroke:
         F += end_stop_force(c, X, Xdot)
     if u > 1.0:
@@ -448,7 +492,8 @@ def actuator_torques(h: HydraulicParams, q4: float, q5: float, q4dot: float, q5d
     for p, q, qd, Pi, Po in ((h.boom, q4, q4dot, y[0], y[1]), (h.stick, q5, q5dot, y[3], y[4])):
         c = p.cylinder
         X, dXdq = cylinder_kinematics(c, q)
-        F = Pi * c.A_i - Po * c.A_o + end_stop_force(c, X, dXdq * qd)
+        Xd = dXdq * qd
+        F = Pi * c.A_i - Po * c.A_o - c.friction * Xd + end_stop_force(c, X, Xd)
         out.append(F * dXdq)
     return out[0], out[1]
 
@@ -526,7 +571,7 @@ def check_stroke_covers(p: CircuitParams, q_min: float, q_max: float, *,
 _TOP = ("beta", "P_tank", "P_relief", "relief_crack", "port_relief_gain", "Q_pump",
         "orifice_coefficient", "dp_laminar", "P_vapour", "cavitation_band", "boom", "stick")
 _CYL = ("count", "bore", "rod", "stroke", "dead_volume", "a", "b", "phi", "retracted_length",
-        "stop_stiffness", "stop_damping")
+        "stop_stiffness", "stop_damping", "friction", "leakage")
 _VALVE = ("a_i_max", "a_o_max", "a_e_neutral", "overlap", "tau_spool", "a_makeup")
 
 
@@ -541,9 +586,11 @@ def _circuit(data: Any, src: Source, key: str, name: str) -> CircuitParams:
     if isinstance(count, bool) or not isinstance(count, int) or count < 1:
         raise src.error(f"{ykey}.count", f"must be an integer >= 1, got {count!r}")
     num = {n: src.number(cy, ykey, n, positive=True)
-           for n in _CYL if n not in ("count", "phi", "stop_damping")}
+           for n in _CYL if n not in ("count", "phi", "stop_damping", "friction", "leakage")}
     phi = src.number(cy, ykey, "phi", minimum=-2.0 * math.pi, maximum=2.0 * math.pi)
     damping = src.number(cy, ykey, "stop_damping", minimum=0.0)
+    friction = src.number(cy, ykey, "friction", minimum=0.0)
+    leakage = src.number(cy, ykey, "leakage", minimum=0.0)
     if num["rod"] >= num["bore"]:
         raise src.error(f"{ykey}.rod", f"must be < bore {num['bore']:g}, got {num['rod']:g}")
     a, b, Lr, stroke = num["a"], num["b"], num["retracted_length"], num["stroke"]
@@ -559,7 +606,7 @@ def _circuit(data: Any, src: Source, key: str, name: str) -> CircuitParams:
     cyl = CylinderParams(count=count, bore=num["bore"], rod=num["rod"], stroke=stroke,
                          dead_volume=num["dead_volume"], a=a, b=b, phi=phi,
                          retracted_length=Lr, stop_stiffness=num["stop_stiffness"],
-                         stop_damping=damping)
+                         stop_damping=damping, friction=friction, leakage=leakage)
     vkey = f"{ckey}.valve"
     va = src.mapping(d["valve"], vkey)
     src.keys(va, vkey, required=_VALVE)

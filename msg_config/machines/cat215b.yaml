@@ -105,7 +105,8 @@ hydraulics:
   # (gravity helps the curl): the rod side is then filled by the pump plus the
   # anti-cavitation make-up valve and the speed is set by meter-out through the head -> tank
   # edge (stick a_o_max below), faster than the pump alone: with 5000 kg at full reach (boom
-  # level) the stick curls 0 -> -90 deg in about 1.45 s (1.1 rad/s on average), checked
+  # level) the stick curls 0 -> -90 deg in about 1.8 s (0.86 rad/s on average, with the
+  # cylinder friction below; 1.45 s without it and the old 2 cm^2 return edge), checked
   # >= 0.6 rad/s by test_stick_curls_in_loaded_fast_enough_for_the_case1_recovery.
   # No regeneration, no flow combining and no counterbalance valve.
   Q_pump: 3.333e-3
@@ -153,6 +154,22 @@ hydraulics:
       # c = 1e+9 N s/m^2 (restitution about 0.3 at 0.2 m/s).
       stop_stiffness: 2.0e+8
       stop_damping: 1.0e+9
+      # Damping (the paper models none). Oil-column stiffness with closed ports
+      # k_h = beta (A_i^2/V_i + A_o^2/V_o) = 4.5e7 .. 8.8e7 N/m over case 1's poses; the
+      # effective mass of the boom joint at the piston with 5000 kg, D11 / (dX/dq)^2, is
+      # 2.9e5 .. 4.5e5 kg, so w_h = sqrt(k_h / m_eff) = 10 .. 15 rad/s (1.6 .. 2.2 Hz) for the
+      # boom-dominated mode of the coupled arm (4000 kg: 1.6 .. 2.3 Hz, empty: 3.2 .. 5.1 Hz).
+      # Assumption: equivalent viscous friction 1.2e6 N s/m for the pair, chosen for a damping
+      # ratio of 0.08 .. 0.16 of that mode with the paper's loads (0.22 .. 0.32 empty). It is
+      # far above the seals' own viscous friction (a few kN s/m for a 125 mm cylinder, which
+      # alone gives a damping ratio below 0.001): it lumps seal friction, hose-wall losses, the
+      # valve's flow-pressure gain and the structure into one term, the usual reduced-order
+      # practice; it resists the working motion too (96 kN at the 0.08 m/s of case 1's boom).
+      friction: 1.2e+6
+      # Assumption: laminar leakage across the pistons 5e-15 m^3/(s Pa): 6 cm^3/min at
+      # 20 MPa, the usual acceptance limit of a cylinder of this size. A load held at 21 MPa
+      # creeps by about 5 um/s (hydraulics.leak_drift_speed); no measurable damping.
+      leakage: 5.0e-15
     valve:
       # Assumption: metering edges open linearly from the overlap to their full area at full
       # command. Supply -> port a_i = 2.5 cm^2 (NOTES.md: 1.5-3 cm^2; 200 L/min drops
@@ -201,13 +218,25 @@ hydraulics:
       # Assumption: end stops as for the boom.
       stop_stiffness: 2.0e+8
       stop_damping: 1.0e+9
+      # Damping. k_h = 2.6e7 .. 1.1e8 N/m, m_eff = D22 / (dX/dq)^2 = 2.9e4 .. 1.5e5 kg with
+      # 5000 kg, so the stick-dominated mode of the coupled arm is at 4.6 .. 8.9 Hz.
+      # Assumption: equivalent viscous friction 1.2e5 N s/m (same reasoning as the boom's):
+      # damping ratio 0.07 .. 0.26 of that mode over case 1's poses with the paper's loads
+      # (0.06 .. 0.30 empty), except with the stick folded under (q5 = -130 deg: 0.02), where
+      # the stick barely moves in that mode. More friction (2.5e5 was tried) slows the loaded
+      # stick's curl-in below what the case-1 recovery needs (the paper's peak near 6 deg
+      # became 13-14 deg): 1.2e5 is the compromise.
+      friction: 1.2e+5
+      # Assumption: as for the boom, 5e-15 m^3/(s Pa).
+      leakage: 5.0e-15
     valve:
-      # Assumptions as for the boom valve, except the return edge a_o = 2.0 cm^2: the stick
-      # recovery (curl in under an overrunning load) is meter-out limited, and 2.0 cm^2 curls
-      # the loaded stick at about 1.1 rad/s on average (NOTES.md: 0.6-1 rad/s needed), while
-      # still metering the stick thrown outward by gravity without cavitating the head side.
+      # Assumptions as for the boom valve, except the return edge a_o = 4.0 cm^2: the stick
+      # recovery (curl in under an overrunning load) is meter-out limited. 2.0 cm^2 curled the
+      # loaded stick at about 1.1 rad/s on average without cylinder friction; with the
+      # friction above, 4.0 cm^2 is needed for the case-1 recovery (NOTES.md: 0.6-1 rad/s),
+      # while still metering the stick thrown outward by gravity without cavitating the head.
       a_i_max: 2.5e-4
-      a_o_max: 2.0e-4
+      a_o_max: 4.0e-4
       a_e_neutral: 4.0e-4
       overlap: 0.25
       tau_spool: 0.05
