@@ -41,15 +41,21 @@ triggers:
     when: {stick_angle_deg: {above: -3.0}}
     commands: {stick: {interp: linear, points: [[0.0, 1.0], [0.3, 0.0]]}}
   # Section 5: "After the base rotates about 6 degrees over the front edge, the end-effector
-  # retracts back to regain the stability": stop the boom, curl the stick in at full command.
+  # retracts back to regain the stability": curl the stick in at full command and let the
+  # boom down a little (-0.45, the lowering command used above), which draws the load in and
+  # down. Assumption, tuned: with the stick alone the curl slows past -60 deg under the
+  # cylinder friction and the tilt rises to a second peak of 8.3 deg; with the boom let down
+  # too the tilt peaks at 6.9 deg and the base is back at rest at about 13.7 s, close to
+  # Fig. 8 (tipping about 9-13.5 s).
   - name: retract_at_6deg
     when: {base_tilt_deg: {above: 6.0}}
     commands:
-      boom: 0.0
+      boom: {interp: linear, points: [[0.0, 0.0], [0.1, -0.45]]}
       stick: {interp: linear, points: [[0.0, 0.0], [0.1, -1.0]]}
-  # Stop curling once the stick is back at -90 deg (NOTES.md: curl to -90 deg).
+  # Stop curling and lowering once the stick is back at -90 deg (NOTES.md: curl to -90 deg).
   - name: stop_curl
     after: retract_at_6deg
     when: {stick_angle_deg: {below: -90.0}}
     commands:
+      boom: {interp: linear, points: [[0.0, -0.45], [0.2, 0.0]]}
       stick: {interp: linear, points: [[0.0, -1.0], [0.2, 0.0]]}
