@@ -25,6 +25,11 @@
     hydraulics: true
     # A valve command older than this (s) is treated as neutral (deadman on the sim side).
     command_timeout: 0.25
+    # Valve commands arriving faster than this per circuit (Hz, per simulated second; a burst
+    # of 50 is accepted at once) are rejected and counted: a runaway publisher cannot flood
+    # the simulator. Assumption: 1 kHz, the fastest control loop that would plausibly drive
+    # a valve; teleop sends 20 Hz and the scenario player 100 Hz.
+    max_command_rate_hz: 1000.0
     # Frames: world -> <frame_prefix>base_footprint is broadcast on /tf by this node;
     # robot_state_publisher (same frame_prefix) adds base_link and the arm from joint_states.
     frame_prefix: ""

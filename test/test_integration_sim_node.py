@@ -124,6 +124,29 @@ def test_nan_and_out_of_range_commands_are_rejected_clamped_logged_once_and_coun
         assert all(math.isfinite(x) for x in pos + vel)
 
 
+def test_a_command_burst_above_the_rate_limit_is_rejected_counted_and_warned(bench):
+    rec, start = bench
+    sim = start(max_command_rate_hz=20.0)
+    pub = rec.create_publisher(Float64, tp.BOOM_COMMAND, tp.qos_for(ros, tp.BOOM_COMMAND))
+    spin_until(rec, lambda: pub.get_subscription_count() > 0, timeout=10.0,
+               what="the simulator's command subscription")
+    n_js = len(rec.values("/joint_states").v)
+    _publish_for(rec, pub, 0.5, 1.0, rate=400.0)  # 400 Hz against a 20 Hz limit
+    spin_until(rec, lambda: any(int(v.get("boom_rate_exceeded_rejected", "0")) > 100
+                                for _, _, v in _sim_status(rec)),
+               timeout=10.0, what="the rate_exceeded counter in /diagnostics")
+    lvl, msg, vals = next(s for s in _sim_status(rec)
+                          if int(s[2].get("boom_rate_exceeded_rejected", "0")) > 100)
+    assert lvl is Level.WARN and "commands rejected above 20 Hz" in msg
+    assert vals["boom_command"] == "0.5"  # the accepted ones are in force
+    log = sim.log()
+    assert log.count("boom commands arriving faster than 20 Hz: rejected") == 1  # once
+    # the simulator kept running and published nothing non-finite
+    assert len(rec.values("/joint_states").v) > n_js + 50
+    for pos, vel in rec.values("/joint_states").v:
+        assert all(math.isfinite(x) for x in pos + vel)
+
+
 def test_overturn_faults_keeps_publishing_the_last_state_and_reset_recovers(bench):
     rec, start = bench
     # Full reach with the maximum payload and the arm held (no hydraulics): the base

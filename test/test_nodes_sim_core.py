@@ -123,3 +123,15 @@ def test_imu_sees_the_rotation_about_the_front_edge():
 def test_time_msg_parts():
     assert time_msg_parts(12.345678901) == (12, 345678901)
     assert time_msg_parts(0.9999999999) == (1, 0)
+
+
+def test_commands_above_the_rate_limit_are_rejected_after_the_burst_and_refill():
+    ch = CommandChannel("boom", timeout=0.25, max_rate_hz=10.0, burst=3)
+    kinds = [ch.receive(0.5, 1.0) for _ in range(5)]  # five at one instant
+    assert kinds[:3] == [None, None, None]
+    assert [k.kind for k in kinds[3:]] == ["rate_exceeded", "rate_exceeded"]
+    assert ch.counts["rate_exceeded"] == 2 and ch.effective(1.0) == 0.5
+    assert ch.receive(-0.2, 1.05) is not None  # half a token refilled: still rejected
+    assert ch.effective(1.05) == 0.5  # the last accepted command stays in force
+    assert ch.receive(-0.2, 1.2) is None  # 0.15 s at 10 Hz refills more than one token
+    assert ch.effective(1.2) == -0.2 and ch.counts["rate_exceeded"] == 3

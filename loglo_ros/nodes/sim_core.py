@@ -11,7 +11,12 @@ Fail-safe rules (issue 5), implemented by :class:`CommandChannel`:
   rejection is counted (kind ``non_finite``);
 - a command outside [-1, 1] is clamped and counted (kind ``out_of_range``);
 - a command older than ``timeout`` seconds of simulated time counts as neutral (0) until a
-  fresh one arrives. Before the first command the spool is neutral too (not a timeout).
+  fresh one arrives. Before the first command the spool is neutral too (not a timeout);
+- commands arriving faster than ``max_rate_hz`` (a token bucket of ``burst`` commands,
+  refilled at ``max_rate_hz`` per second of simulated time, so accelerated playback is not
+  penalised) are rejected and counted (kind ``rate_exceeded``): the last accepted command
+  stays in force. A sane source (teleop at 20 Hz, the player at the simulator's 100 Hz)
+  never meets the limit; a runaway publisher cannot make the node churn the integrator.
 """
 
 from __future__ import annotations
@@ -22,7 +27,10 @@ from dataclasses import dataclass, field
 
 @dataclass(frozen=True)
 class CommandIssue:
-    """A problem with one received command: ``kind`` is ``non_finite`` or ``out_of_range``."""
+    """A problem with one received command.
+
+    ``kind`` is ``non_finite``, ``out_of_range`` or ``rate_exceeded``.
+    """
 
     kind: str
     circuit: str
@@ -36,21 +44,51 @@ class CommandChannel:
     Args:
         circuit: ``"boom"`` or ``"stick"`` (for messages).
         timeout: seconds (simulated) after which the last command counts as neutral.
+        max_rate_hz: highest sustained command rate accepted (per simulated second).
+        burst: how many commands may arrive at once above that rate.
     """
 
-    def __init__(self, circuit: str, *, timeout: float) -> None:
+    def __init__(self, circuit: str, *, timeout: float, max_rate_hz: float = 1000.0,
+                 burst: int = 20) -> None:
         if not (math.isfinite(timeout) and timeout > 0.0):
             raise ValueError(f"command_timeout must be > 0 s, got {timeout}")
+        if not (math.isfinite(max_rate_hz) and max_rate_hz > 0.0):
+            raise ValueError(f"max_command_rate_hz must be > 0 Hz, got {max_rate_hz}")
+        if burst < 1:
+            raise ValueError(f"command burst must be >= 1, got {burst}")
         self.circuit = circuit
         self.timeout = float(timeout)
+        self.max_rate_hz = float(max_rate_hz)
+        self.burst = int(burst)
         self.value = 0.0
         self.stamp: float | None = None
-        self.counts: dict[str, int] = {"non_finite": 0, "out_of_range": 0, "timeouts": 0}
+        self.counts: dict[str, int] = {"non_finite": 0, "out_of_range": 0, "timeouts": 0,
+                                       "rate_exceeded": 0}
         self._timed_out = False
+        self._tokens = float(self.burst)
+        self._refilled: float | None = None
+
+    def _take_token(self, now: float) -> bool:
+        """Token bucket: refill for the time since the last call, then take one if any."""
+        if self._refilled is None or now < self._refilled:  # first call, or after a reset
+            self._refilled = now
+        self._tokens = min(float(self.burst),
+                           self._tokens + (now - self._refilled) * self.max_rate_hz)
+        self._refilled = now
+        if self._tokens < 1.0:
+            return False
+        self._tokens -= 1.0
+        return True
 
     def receive(self, value: float, now: float) -> CommandIssue | None:
         """Take a received command at time ``now`` (s); return what was wrong with it."""
         v = float(value)
+        if not self._take_token(now):
+            self.counts["rate_exceeded"] += 1
+            return CommandIssue("rate_exceeded", self.circuit, v,
+                                f"{self.circuit} commands arriving faster than "
+                                f"{self.max_rate_hz:g} Hz: rejected; keeping "
+                                f"{self.value:+.3f}")
         if not math.isfinite(v):
             self.counts["non_finite"] += 1
             return CommandIssue("non_finite", self.circuit, v,

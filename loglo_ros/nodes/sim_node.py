@@ -90,6 +90,7 @@ _BASE_RULES: dict[str, Rule] = {
     "publish_rate_hz": positive,
     "real_time_factor": positive,
     "command_timeout": positive,
+    "max_command_rate_hz": positive,
     "diagnostic_period": positive,
     "slope": within(-math.radians(45.0), math.radians(45.0), " rad"),
     "origin": vector3,
@@ -102,6 +103,10 @@ _BASE_RULES: dict[str, Rule] = {
 # The diagnostics stay WARN this long (wall s) after the last missed publish deadline, so a
 # monitoring tool polling /diagnostics sees an intermittent overload, not only a lucky instant.
 _MISS_WARN_HOLD = 10.0
+
+# Commands accepted at once above max_command_rate_hz (the token bucket's size): a whole
+# burst of a sane source's queue (depth 10) and then some.
+_COMMAND_BURST = 50
 
 
 class SimNode(ros.Node):
@@ -120,6 +125,7 @@ class SimNode(ros.Node):
         self.m_p0 = float(p("initial_payload_mass", 5000.0).value)
         self.use_hydraulics = bool(p("hydraulics", True).value)
         timeout = float(p("command_timeout", 0.25).value)
+        max_rate = float(p("max_command_rate_hz", 1000.0).value)
         prefix = str(p("frame_prefix", "").value)
         self.world_frame = str(p("world_frame", tp.WORLD_FRAME).value)
         self.base_frame = prefix + str(p("base_frame", tp.FOOTPRINT_FRAME).value)
@@ -155,7 +161,8 @@ class SimNode(ros.Node):
         self.rear_x = self.machine.edges.rear[0]
 
         self.pacer = Pacer(rate_hz=rate, rtf=self.rtf)
-        self.channels = {c: CommandChannel(c, timeout=timeout) for c in ("boom", "stick")}
+        self.channels = {c: CommandChannel(c, timeout=timeout, max_rate_hz=max_rate,
+                                           burst=_COMMAND_BURST) for c in ("boom", "stick")}
         self.issue_log = IssueLog()
         self.payload_issues = 0
         self.fault: str | None = None
@@ -240,6 +247,9 @@ class SimNode(ros.Node):
             if name == "command_timeout":
                 for ch in self.channels.values():
                     ch.timeout = float(value)
+            elif name == "max_command_rate_hz":
+                for ch in self.channels.values():
+                    ch.max_rate_hz = float(value)
             elif name == "diagnostic_period":
                 self.updater.period = float(value)
             elif name == "initial_boom_angle":
@@ -256,9 +266,10 @@ class SimNode(ros.Node):
                 later.append(name)
         applied = sorted(set(new) - set(later))
         if applied:
-            self.get_logger().info(f"parameters {applied} set (command_timeout and "
-                                   f"diagnostic_period now; the initial state, slope and "
-                                   f"hydraulics at the next sim/reset)")
+            self.get_logger().info(f"parameters {applied} set (command_timeout, "
+                                   f"max_command_rate_hz and diagnostic_period now; the "
+                                   f"initial state, slope and hydraulics at the next "
+                                   f"sim/reset)")
         if later:
             self.get_logger().warn(f"parameters {sorted(later)} set; they take effect when "
                                    f"the node restarts")
@@ -293,7 +304,7 @@ class SimNode(ros.Node):
                 self.get_logger().warn(f"{issue.detail} (reported once; counted in "
                                        f"/diagnostics)")
                 self.updater.force_update(time.monotonic())
-            if issue.kind == "non_finite":
+            if issue.kind in ("non_finite", "rate_exceeded"):
                 return
         if not self._started:
             self.get_logger().info(f"first valve command ({circuit}): starting")
@@ -504,6 +515,9 @@ class SimNode(ros.Node):
             if ch.counts["out_of_range"]:
                 stat.merge_summary(Level.WARN, f"{c}: {ch.counts['out_of_range']} commands "
                                                f"clamped to [-1, 1]")
+            if ch.counts["rate_exceeded"]:
+                stat.merge_summary(Level.WARN, f"{c}: {ch.counts['rate_exceeded']} commands "
+                                               f"rejected above {ch.max_rate_hz:g} Hz")
         if self.payload_issues:
             stat.merge_summary(Level.WARN, f"{self.payload_issues} bad payload messages")
         now = time.monotonic()
@@ -529,6 +543,7 @@ class SimNode(ros.Node):
             stat.add(f"{c}_command_timed_out", ch.timed_out(t))
             stat.add(f"{c}_non_finite_rejected", ch.counts["non_finite"])
             stat.add(f"{c}_out_of_range_clamped", ch.counts["out_of_range"])
+            stat.add(f"{c}_rate_exceeded_rejected", ch.counts["rate_exceeded"])
             stat.add(f"{c}_timeouts", ch.counts["timeouts"])
         stat.add("payload_mass", st.payload_mass)
         stat.add("payload_rejected_or_clamped", self.payload_issues)
