@@ -18,6 +18,15 @@ import numpy as np
 __all__ = ["plot_run"]
 
 
+def _save(fig: Any, path: Path) -> Path:
+    """Write ``fig`` as a PNG at ``path``, close it, and return the path."""
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def _figure(rows: int) -> tuple[Any, Any]:
     import matplotlib
 
@@ -39,8 +48,6 @@ def _shade_tipping(ax: Any, t: np.ndarray, phase: np.ndarray) -> None:
 
 def plot_run(result: Any, out_dir: str | Path) -> list[Path]:
     """Write the PNG plots of ``result`` (a :class:`runner.RunResult`) into ``out_dir``."""
-    import matplotlib.pyplot as plt
-
     out = Path(out_dir)
     c = result.columns
     t = c["t"]
@@ -64,10 +71,7 @@ def plot_run(result: Any, out_dir: str | Path) -> list[Path]:
     ax[0].set_title(title)
     for a in ax:
         a.grid(True, alpha=0.3)
-    p = out / "angles.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
-    written.append(p)
+    written.append(_save(fig, out / "angles.png"))
 
     fig, ax = _figure(2)
     ax[0].plot(t, c["boom_p_in"] / 1e6, label="boom in (head)")
@@ -82,10 +86,7 @@ def plot_run(result: Any, out_dir: str | Path) -> list[Path]:
     ax[0].set_title(f"{name}: line pressures (cf. Fig. 9)")
     for a in ax:
         a.grid(True, alpha=0.3)
-    p = out / "pressures.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
-    written.append(p)
+    written.append(_save(fig, out / "pressures.png"))
 
     fig, ax = _figure(1)
     _shade_tipping(ax[0], t, c["phase"])
@@ -95,10 +96,7 @@ def plot_run(result: Any, out_dir: str | Path) -> list[Path]:
     ax[0].set_xlabel("time (s)")
     ax[0].set_title(f"{name}: energy stability level of the front edge (cf. Fig. 11)")
     ax[0].grid(True, alpha=0.3)
-    p = out / "energy_stability.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
-    written.append(p)
+    written.append(_save(fig, out / "energy_stability.png"))
 
     fig, ax = _figure(2)
     ax[0].plot(t, c["moment_front"] / 1e3, label="M_f (> 0 stable)")
@@ -114,8 +112,5 @@ def plot_run(result: Any, out_dir: str | Path) -> list[Path]:
     ax[0].set_title(f"{name}: edge moments (17)-(18) and phase (19)")
     for a in ax:
         a.grid(True, alpha=0.3)
-    p = out / "moments.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
-    written.append(p)
+    written.append(_save(fig, out / "moments.png"))
     return written
