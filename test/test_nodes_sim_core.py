@@ -135,3 +135,11 @@ def test_commands_above_the_rate_limit_are_rejected_after_the_burst_and_refill()
     assert ch.effective(1.05) == 0.5  # the last accepted command stays in force
     assert ch.receive(-0.2, 1.2) is None  # 0.15 s at 10 Hz refills more than one token
     assert ch.effective(1.2) == -0.2 and ch.counts["rate_exceeded"] == 3
+
+
+def test_the_pacer_remembers_when_it_last_missed_a_deadline():
+    p = Pacer(rate_hz=100.0, rtf=1.0, max_lag=2)
+    p.start(0.0)
+    assert p.due(0.0) == 0 and p.last_slip == -math.inf
+    assert p.due(0.5) == 1  # 50 ticks behind: served late, simulated time slips
+    assert p.slips == 1 and p.last_slip == 0.5

@@ -171,7 +171,8 @@ class Pacer:
     has come, or None. Every tick is served, none is skipped: when the node falls more than
     ``max_lag`` ticks behind (the model integrating slower than asked), simulated time
     *slips* against the wall clock, as a simulator running below its target real-time
-    factor does; :attr:`slipped` counts the wall seconds lost (times ``rtf``: simulated s).
+    factor does; :attr:`slipped` counts the wall seconds lost (times ``rtf``: simulated s),
+    :attr:`slips` the deadlines missed and :attr:`last_slip` the wall time of the last one.
     """
 
     def __init__(self, *, rate_hz: float, rtf: float, max_lag: int = 2) -> None:
@@ -187,6 +188,7 @@ class Pacer:
         self.k = -1
         self.slipped = 0.0
         self.slips = 0
+        self.last_slip = -math.inf
 
     @property
     def wall_period(self) -> float:
@@ -219,6 +221,7 @@ class Pacer:
             self.wall0 += shift
             self.slipped += shift * self.rtf
             self.slips += 1
+            self.last_slip = wall_now
             k = nxt
         self.k = k
         return k

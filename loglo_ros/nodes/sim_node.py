@@ -203,8 +203,6 @@ class SimNode(ros.Node):
                                  qos(ros, tp.SIM_RESET))
         self.updater = Updater(self.get_name(), self._publish_diagnostics,
                                period=diag_period, hardware_id=hardware_id)
-        self._slips_reported = 0
-        self._last_miss_wall = -math.inf
         self.updater.add("simulator", self._diagnose)
         self._publish_phase(self.last_valid.phase.value)
         if not self.start_on_command:
@@ -521,12 +519,10 @@ class SimNode(ros.Node):
         if self.payload_issues:
             stat.merge_summary(Level.WARN, f"{self.payload_issues} bad payload messages")
         now = time.monotonic()
-        if self.pacer.slips != self._slips_reported:
-            self._slips_reported = self.pacer.slips
-            self._last_miss_wall = now
-        if now - self._last_miss_wall < _MISS_WARN_HOLD:
+        since_miss = now - self.pacer.last_slip
+        if since_miss < _MISS_WARN_HOLD:
             stat.merge_summary(Level.WARN, f"publish deadlines missed ({self.pacer.slips} in all, "
-                                           f"the last {now - self._last_miss_wall:.1f} s ago): "
+                                           f"the last {since_miss:.1f} s ago): "
                                            f"simulated time slipped {self.pacer.slipped:.3f} s "
                                            f"behind real time")
         stat.add("fault", self.fault or "")
@@ -537,7 +533,7 @@ class SimNode(ros.Node):
         stat.add("ticks", self.ticks)
         stat.add("sim_time_slipped", self.pacer.slipped)
         stat.add("deadline_misses", self.pacer.slips)
-        stat.add("real_time_factor_achieved", self.pacer.achieved_rtf(time.monotonic()))
+        stat.add("real_time_factor_achieved", self.pacer.achieved_rtf(now))
         for c, ch in self.channels.items():
             stat.add(f"{c}_command", ch.effective(t))
             stat.add(f"{c}_command_timed_out", ch.timed_out(t))
