@@ -33,6 +33,9 @@
   <!-- The numerical core -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
+  <!-- numba compiles the hydraulic model and its RODAS integrator (loglo_ros/model/kernels.py,
+       rodas.py); Ubuntu 24.04 ships python3-numba, or `pip install numba` -->
+  <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <!-- Plots and progress bars of the offline runner (loglo-ros scenario run) -->
   <exec_depend>python3-matplotlib</exec_depend>

@@ -31,6 +31,7 @@ setup(
         "setuptools",
         "numpy>=1.24",
         "scipy>=1.10",
+        "numba>=0.58",
         "PyYAML>=6",
         "matplotlib>=3.6",
         "tqdm>=4.60",

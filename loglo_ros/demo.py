@@ -633,6 +633,11 @@ def run(ns: argparse.Namespace) -> int:
     os.environ["ROS_DOMAIN_ID"] = str(domain)
     print(f"loglo-ros demo: scenario {ns.scenario} ({pl.duration:g} s) at speed {ns.speed:g}, "
           f"ROS_DOMAIN_ID={domain}, runtime {ros.RUNTIME}; output in {out}", flush=True)
+    from .model.engine import warm_up
+
+    print("loglo-ros demo: preparing the compiled model (the first run in a new environment "
+          "compiles it, about 15 s)", flush=True)
+    print(f"loglo-ros demo: model ready in {warm_up():.1f} s", flush=True)
     ros.init(args=["loglo_demo"])
     rec = Recorder(keep_records=not ns.no_mcap)
     view = LiveView(tty=sys.stdout.isatty() and not ns.plain)

@@ -1,6 +1,18 @@
-"""Shared pytest configuration: the opt-in flag for long soak and load runs."""
+"""Shared pytest configuration: the opt-in flag for long soak and load runs, numba warm-up."""
 
 import pytest
+
+
+def pytest_sessionstart(session: pytest.Session) -> None:
+    """Compile the model's numba kernels once, before any test starts a node subprocess.
+
+    The first run in a fresh environment compiles for ~15 s and writes numba's disk cache;
+    every later process (the nodes the integration tests start) loads it in about a second,
+    well inside their start-up timeouts.
+    """
+    from loglo_ros.model.engine import warm_up
+
+    warm_up()
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:

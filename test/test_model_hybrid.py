@@ -370,7 +370,7 @@ def test_a_relaunched_lsoda_takes_the_same_steps_as_a_new_one(machine):
 
     def drive(reuse):
         sim = Simulator(machine, boom_angle=D(40), stick_angle=D(-110), payload_mass=2000.0,
-                        tolerances=Tolerances(reuse_solver=reuse))
+                        tolerances=Tolerances(method="LSODA", reuse_solver=reuse))
         out = []
         for k in range(1, 151):   # a new command every 10 ms: a solver restart per tick
             sim.set_command(boom=0.6 * math.sin(0.05 * k), stick=0.9 * math.cos(0.07 * k))

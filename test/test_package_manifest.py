@@ -99,7 +99,8 @@ def test_every_message_package_the_nodes_use_is_an_exec_depend(manifest):
 
 def test_every_python_library_the_package_imports_is_an_exec_depend(manifest):
     rosdep = {"numpy": "python3-numpy", "scipy": "python3-scipy", "yaml": "python3-yaml",
-              "matplotlib": "python3-matplotlib", "tqdm": "python3-tqdm"}
+              "matplotlib": "python3-matplotlib", "tqdm": "python3-tqdm",
+              "numba": "python3-numba"}
     imported = set()
     for path in (ROOT / "loglo_ros").rglob("*.py"):
         if "runtime" in path.parts:  # the embedded runtime is not used on a ROS machine

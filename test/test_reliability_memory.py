@@ -13,7 +13,9 @@ import os
 import sys
 from pathlib import Path
 
-from loglo_ros.model.hybrid import Simulator
+import pytest
+
+from loglo_ros.model.hybrid import Simulator, Tolerances
 from loglo_ros.model.params import load_machine
 from loglo_ros.paths import default_machine_file
 
@@ -29,9 +31,12 @@ def _drive(sim: Simulator, k0: int, n: int) -> None:
         sim.advance_to(t)
 
 
-def test_command_changes_do_not_grow_the_process():
+@pytest.mark.parametrize("method", ["RODAS", "LSODA"])
+def test_command_changes_do_not_grow_the_process(method):
     sim = Simulator(load_machine(default_machine_file()), slope=0.0, boom_angle=0.8727,
-                    stick_angle=-2.2689, payload_mass=5000.0, hydraulics=True)
+                    stick_angle=-2.2689, payload_mass=5000.0, hydraulics=True,
+                    tolerances=Tolerances(method=method))
+    assert sim.method == method
     _drive(sim, 0, 300)  # warm-up: caches, first allocations
     gc.collect()
     before = rss_kib(os.getpid())

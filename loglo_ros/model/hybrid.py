@@ -86,7 +86,11 @@ class Tolerances:
 
     rtol: relative tolerance of the steps; atol_*: absolute tolerances per kind of state
     (rad, rad/s, Pa, spool -); max_step: s, the longest step (bounds how close two guard
-    crossings may be and still be seen); method: a scipy ``OdeSolver`` name; event_xtol: s,
+    crossings may be and still be seen); method: ``"RODAS"`` (the compiled Rosenbrock method of
+    :mod:`.rodas` on the numba kernels of :mod:`.kernels`, hydraulic mode) or a scipy
+    ``OdeSolver`` name; fallback_method: the scipy solver used where ``"RODAS"`` has no compiled
+    model (kinematic mode, ``hydraulics=False``); step_batch: RODAS steps kept per call into the
+    compiled loop (a memory bound only: results do not depend on it); event_xtol: s,
     the root-finding tolerance of an event time; past_event: s, the first probe "just past" an
     event (grown x10 until the guard has strictly changed sign); restart_step: s, the cap on
     the first step after a restart; reuse_solver: relaunch one LSODA object per simulator
@@ -99,7 +103,9 @@ class Tolerances:
     atol_pressure: float = 10.0
     atol_spool: float = 1e-6
     max_step: float = 0.02
-    method: str = "LSODA"
+    method: str = "RODAS"
+    fallback_method: str = "LSODA"
+    step_batch: int = 256
     event_xtol: float = 1e-12
     past_event: float = 1e-10
     restart_step: float = 1e-3
@@ -582,6 +588,11 @@ class Simulator:
         self._pieces: list[_Piece] = []
         self._solver: Any = None
         self._lsoda: tuple[Any, list[Any]] | None = None  # reusable LSODA and its RHS box
+        self._engine: Any = None     # CompiledModel (method RODAS), built on first use
+        self._packed: dict[float, np.ndarray] = {}   # kernel parameters by payload (shared)
+        self._seg: tuple[np.ndarray, np.ndarray] | None = None   # (P, S) of the segment
+        self._target = -math.inf     # the time advance_to is heading for
+        self._horizon = -math.inf    # offline: how far the compiled solver may run ahead
         self._guards: list[_Guard] = []
         self._g_old: list[float] = []
         self._breaks: list[float] = []       # future times where inputs jump, sorted
@@ -685,11 +696,23 @@ class Simulator:
         self._triggers.append(trigger)
         self._restart_here()
 
+    def run_ahead_to(self, t: float) -> None:
+        """Offline runs: let the compiled solver integrate ahead up to ``t`` (s) in long batches.
+
+        Results do not change (the steps do not depend on where the caller stops); only the
+        number of calls into the compiled loop does. Inputs changed later from outside
+        (:meth:`set_command` and the like) still cut the solution at the current time and
+        undo what lies ahead, so a live run should not set this: the work ahead would be
+        thrown away at every command.
+        """
+        self._horizon = float(t)
+
     def advance_to(self, t: float) -> SimState:
         """Integrate up to time ``t`` (s) and return the state there (with new events)."""
         t = float(t)
         if t < self._t - 1e-12:
             raise ValueError(f"advance_to({t}) is before the current time {self._t}")
+        self._target = t
         while self._pieces[-1].t1 < t:
             self._step()
         piece = self._current_piece(t)
@@ -700,7 +723,7 @@ class Simulator:
             self._pieces.pop(0)
         new = tuple(e for e in self._events[self._reported:] if e.t <= t)
         self._reported += len(new)
-        return self._state_at(t, piece, new)
+        return self._state_at(t, piece, new, self._y.copy())
 
     def copy(self) -> Simulator:
         """An independent copy at the current time (the solver restarts on its first step)."""
@@ -718,6 +741,7 @@ class Simulator:
         other._y = self._y.copy()
         other._pieces = [copy.copy(p) for p in self._pieces]
         other._lsoda = None  # never share a solver object between copies
+        other._engine = None
         other._restart_here()
         return other
 
@@ -813,21 +837,23 @@ class Simulator:
             self._solver = None
             self._pieces.append(_Piece(t, math.inf, phase, self._inp, None, y.copy()))
             return
-        self._guards = self._make_guards(phase)
         for tb in list(self._breaks):
             if tb <= t:
                 self._breaks.remove(tb)
                 self._consumed_breaks.append(tb)
         t_bound = self._breaks[0] if self._breaks else t + 1.0e6
-        fun = _rhs(phase, self._ctx, self._inp)
-        counted = self._counting(fun)
         first_step = None
         if self._last_h is not None and self.tol.restart_step:
             # restart with the step size the last segment ended with (capped): saves the
             # solver's cautious start after every input change of a live run
             first_step = min(self._last_h, self.tol.restart_step, t_bound - t)
-        self._solver = self._launch(counted, t, y, t_bound, first_step)
-        self._g_old = [g.fn(t, y) for g in self._guards]
+        if self.compiled:
+            self._launch_compiled(t, y, phase, t_bound, first_step)
+        else:
+            self._guards = self._make_guards(phase)
+            counted = self._counting(_rhs(phase, self._ctx, self._inp))
+            self._solver = self._launch(counted, t, y, t_bound, first_step)
+            self._g_old = [g.fn(t, y) for g in self._guards]
         self._pieces.append(_Piece(t, t, phase, self._inp, None, y.copy()))
         # a trigger that already holds fires now
         for g in self._guards:
@@ -846,7 +872,8 @@ class Simulator:
         the leaked reference then is to the same arrays, which do not grow). Relaunched and
         new solvers take bit-identical steps (tested).
         """
-        if self.tol.method == "LSODA" and self.tol.reuse_solver:
+        method = self.method
+        if method == "LSODA" and self.tol.reuse_solver:
             cached = self._lsoda
             if cached is not None and cached[0].n == len(y):
                 cached[1][0] = fun
@@ -860,8 +887,47 @@ class Simulator:
             self._lsoda = (solver, box)
             return solver
         kw = {} if first_step is None else {"first_step": first_step}
-        return _METHODS[self.tol.method](fun, t, y, t_bound, max_step=self.tol.max_step,
-                                         rtol=self.tol.rtol, atol=self.tol.atol(len(y)), **kw)
+        return _METHODS[method](fun, t, y, t_bound, max_step=self.tol.max_step,
+                                rtol=self.tol.rtol, atol=self.tol.atol(len(y)), **kw)
+
+    @property
+    def compiled(self) -> bool:
+        """True when segments run on the compiled RODAS path (method RODAS, hydraulics on)."""
+        return self.tol.method == "RODAS" and self._ctx.hyd is not None
+
+    @property
+    def method(self) -> str:
+        """The integrator this simulator uses: ``RODAS`` or the scipy solver's name."""
+        if self.tol.method != "RODAS":
+            return self.tol.method
+        return "RODAS" if self._ctx.hyd is not None else self.tol.fallback_method
+
+    def _launch_compiled(self, t: float, y: np.ndarray, phase: Phase, t_bound: float,
+                         first_step: float | None) -> None:
+        """Start the compiled RODAS solver on a segment (guards compiled too)."""
+        from .engine import CompiledModel
+
+        eng = self._engine
+        if eng is None:
+            eng = self._engine = CompiledModel(self._ctx.plant, self._ctx.hyd, self.tol,
+                                               len(y), packed=self._packed)
+        inp = self._inp
+        P = eng.params(inp.payload_mass)
+        S, nonauto = eng.segment(phase, t, inp.boom_command, inp.stick_command,
+                                 self._armed_triggers())
+        self._seg = (P, S)
+        self._guards = self._make_guards(phase)
+        g0 = [g.fn(t, y) for g in self._guards]
+        self._g_old = g0
+        eng.solver.launch(t, y, t_bound, P, S, np.array([g.direction for g in self._guards],
+                                                        dtype=float),
+                          np.array(g0), first_step=first_step, nonautonomous=nonauto)
+        self._solver = eng.solver
+
+    def _armed_triggers(self) -> list[Trigger]:
+        """The triggers watched in the next segment, in guard order (``after`` satisfied)."""
+        return [trig for trig in self._triggers
+                if trig.after is None or trig.after in self._fired]
 
     def _counting(self, fun: Callable[[float, np.ndarray], np.ndarray]
                   ) -> Callable[[float, np.ndarray], np.ndarray]:
@@ -900,11 +966,15 @@ class Simulator:
                              +1, "overturn"))
             gs.append(_Guard("pivot_lift",
                              lambda t, y: guard_pivot_lift(edge, ctx, inp, t, y), -1, "lift"))
-        for trig in self._triggers:
-            if trig.after is not None and trig.after not in self._fired:
-                continue
+        for trig in self._armed_triggers():
             gs.append(_Guard(f"trigger:{trig.name}", self._trigger_fn(trig), +1, "trigger",
                              trig))
+        if self.compiled:
+            # the same guards, evaluated by the kernels (one call gives all of them)
+            eng = self._engine
+            P, S = self._seg
+            gs = [replace(g, fn=lambda t, y, i=i: float(eng.guard_values(t, y, P, S)[i]))
+                  for i, g in enumerate(gs)]
         return gs
 
     def _trigger_fn(self, trig: Trigger) -> Callable[[float, np.ndarray], float]:
@@ -927,6 +997,9 @@ class Simulator:
         solver = self._solver
         if solver is None:  # frozen (overturned / both lift): the last piece is infinite
             return
+        if self.compiled:
+            self._steps_compiled()
+            return
         if solver.status == "finished":
             self._at_break(solver.t, solver.y.copy())
             return
@@ -941,6 +1014,57 @@ class Simulator:
             raise IntegrationError(f"non-finite state at t = {t_new:.6g} s")
         sol = solver.dense_output()
         g_new = [g.fn(t_new, y_new) for g in self._guards]
+        self._finish_step(t_old, t_new, y_new, sol, g_new, solver.status == "finished")
+
+    def _steps_compiled(self) -> None:
+        """RODAS steps in one compiled call, up to ``advance_to``'s target or a guard crossing.
+
+        The steps without a crossing become one piece; a step the compiled loop flags (a guard
+        changed sign in its direction) goes through :meth:`_finish_step` like a scipy step.
+        """
+        from .rodas import FAILED, FINISHED, GUARD, DenseSteps
+
+        s = self._solver
+        if s.t >= s.t_bound:
+            self._at_break(s.t, s.y.copy())
+            return
+        nfev0 = s.nfev
+        n, status = s.advance(max(self._target, self._horizon))
+        self.nfev += s.nfev - nfev0
+        if status == FAILED:
+            raise IntegrationError(f"integration failed at t = {s.t:.6g} s in phase "
+                                   f"{self._phase.value}: step size {s.h:.3g} s too small "
+                                   "(the state or its rate is not finite, or too stiff)")
+        if n:
+            self._last_h = float(s.buf_t[n - 1, 1] - s.buf_t[n - 1, 0])
+        k = n - 1 if status == GUARD else n
+        if k > 0:
+            last = self._pieces[-1]
+            if last.sol is None and last.t1 == last.t0:
+                self._pieces.pop()
+            self._pieces.append(_Piece(float(s.buf_t[0, 0]), float(s.buf_t[k - 1, 1]),
+                                       self._phase, self._inp, DenseSteps(s, 0, k), _NO_Y))
+        if status == GUARD:
+            t_old, t_new = float(s.buf_t[n - 1, 0]), float(s.buf_t[n - 1, 1])
+            y_old = s.buf_y0[n - 1].copy()
+            y_new = s.buf_y1[n - 1].copy()
+            sol = DenseSteps(s, n - 1, n)
+            self._g_old = [g.fn(t_old, y_old) for g in self._guards]
+            g_new = [g.fn(t_new, y_new) for g in self._guards]
+            finished = t_new >= s.t_bound
+            if not self._finish_step(t_old, t_new, y_new, sol, g_new, finished) \
+                    and not finished:
+                s.g_old[:] = g_new   # a false alarm (grazing): carry on from this step
+        elif status == FINISHED:
+            self._at_break(s.t, s.y.copy())
+
+    def _finish_step(self, t_old: float, t_new: float, y_new: np.ndarray,
+                     sol: Callable[[float], np.ndarray], g_new: list[float],
+                     finished: bool) -> bool:
+        """Locate the earliest guard crossing in a step and handle it; True if there was one.
+
+        Without one the step is appended as a piece (and a finished segment breaks).
+        """
         hit: tuple[float, int] | None = None
         for i, g in enumerate(self._guards):
             bracket = _crossing(g, self._g_old[i], g_new[i], t_old, t_new, sol)
@@ -962,13 +1086,14 @@ class Simulator:
             self._pieces.append(_Piece(t_old, t_new, self._phase, self._inp, sol,
                                        _NO_Y))
             self._g_old = g_new
-            if solver.status == "finished":
+            if finished:
                 self._at_break(t_new, y_new.copy())
-            return
+            return False
         te, i = hit
         self._pieces.append(_Piece(t_old, te, self._phase, self._inp, sol,
                                    _NO_Y))
         self._handle(self._guards[i], te, sol, t_new)
+        return True
 
     def _at_break(self, t: float, y: np.ndarray) -> None:
         """A scheduled input jump (command breakpoint or timed payload) at ``t``."""
@@ -1081,15 +1206,21 @@ class Simulator:
             kinetic_energy_before=float(ke[0]), kinetic_energy_after=float(ke[1]),
             base_tilt=float(y0[TILT]), detail=detail))
 
-    def _state_at(self, t: float, piece: _Piece, events: tuple[HybridEvent, ...]) -> SimState:
+    def _state_at(self, t: float, piece: _Piece, events: tuple[HybridEvent, ...],
+                  y: np.ndarray | None = None) -> SimState:
         from .monitor import measures_at
 
         ctx, inp = self._ctx, piece.inp
-        y = piece.y(t).copy()
+        y = piece.y(t).copy() if y is None else y
         q4, q5, v4, v5 = arm_state(ctx, inp, t, y)
         y[Q4], y[Q5], y[V4], y[V5] = q4, q5, v4, v5
         acc_base = 0.0
-        if piece.phase in (Phase.TIP_FRONT, Phase.TIP_REAR):
+        measures: list[float] | None = None   # M_f, M_r, energy stability, Force-Angle
+        if self.compiled and piece.phase in _MOVING:
+            out = self._engine_for(piece).outputs(t, y, piece.phase, inp.payload_mass).tolist()
+            tau4, tau5, acc_base, a4, a5 = out[:5]
+            measures = out[5:]
+        elif piece.phase in (Phase.TIP_FRONT, Phase.TIP_REAR):
             if ctx.hyd is None:
                 dy = rhs_tipping(piece.phase, ctx, inp, t, y)
                 a4, a5 = dy[V4], dy[V5]
@@ -1110,7 +1241,11 @@ class Simulator:
             tau4 = tau5 = math.nan
             if ctx.hyd is not None:
                 tau4, tau5 = _torques(ctx, y.tolist())
-        m = measures_at(ctx.plant, y[TILT], q4, q5, v4, v5, a4, a5, inp.payload_mass)
+        if measures is None:
+            m = measures_at(ctx.plant, y[TILT], q4, q5, v4, v5, a4, a5, inp.payload_mass)
+            measures = [m.moment_front, m.moment_rear, m.energy_stability_front,
+                        m.energy_stability_rear, m.force_angle_front, m.force_angle_rear]
+        m_f, m_r, es_f, es_r, fa_f, fa_r = (float(v) for v in measures)
         ub, us = inp.commands(t)
         if ctx.hyd is not None:
             pres = (y[PBI], y[PBO], y[PSI], y[PSO])
@@ -1120,14 +1255,21 @@ class Simulator:
             t=t, phase=piece.phase, base_tilt=float(y[TILT]), boom_angle=float(q4),
             stick_angle=float(q5), base_tilt_rate=float(y[W]), boom_rate=float(v4),
             stick_rate=float(v5), boom_torque=float(tau4), stick_torque=float(tau5),
-            moment_front=float(m.moment_front), moment_rear=float(m.moment_rear),
-            energy_stability_front=m.energy_stability_front,
-            energy_stability_rear=m.energy_stability_rear,
-            force_angle_front=m.force_angle_front, force_angle_rear=m.force_angle_rear,
+            moment_front=m_f, moment_rear=m_r, energy_stability_front=es_f,
+            energy_stability_rear=es_r, force_angle_front=fa_f, force_angle_rear=fa_r,
             boom_p_in=float(pres[0]), boom_p_out=float(pres[1]), stick_p_in=float(pres[2]),
             stick_p_out=float(pres[3]), boom_command=ub, stick_command=us,
             payload_mass=inp.payload_mass, base_tilt_acc=acc_base, boom_acc=float(a4),
             stick_acc=float(a5), events=events)
+
+    def _engine_for(self, piece: _Piece) -> Any:
+        """The compiled model (built if a copy has not launched its own yet)."""
+        if self._engine is None:
+            from .engine import CompiledModel
+
+            self._engine = CompiledModel(self._ctx.plant, self._ctx.hyd, self.tol, N_HYD,
+                                         packed=self._packed)
+        return self._engine
 
 
 _MOVING = (Phase.STABLE, Phase.TIP_FRONT, Phase.TIP_REAR)

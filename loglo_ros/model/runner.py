@@ -129,6 +129,7 @@ def run_scenario(scenario: Scenario, *, rate: float = 100.0, machine: Any | None
     if not rate > 0.0 or not math.isfinite(rate):
         raise ValueError(f"output rate must be a positive number of Hz, got {rate!r}")
     sim = build_simulator(scenario, machine, tolerances=tolerances)
+    sim.run_ahead_to(scenario.duration)  # offline: nothing changes the inputs from outside
     n = int(math.floor(scenario.duration * rate + 1e-9))
     times = [k / rate for k in range(n + 1)]
     if times[-1] < scenario.duration - 1e-12:
@@ -160,7 +161,7 @@ def run_scenario(scenario: Scenario, *, rate: float = 100.0, machine: Any | None
     summary["run"] = {"wall_time_s": wall, "real_time_factor": scenario.duration / wall
                       if wall > 0 else math.inf, "rhs_evaluations": sim.nfev,
                       "output_rate_hz": rate, "samples": len(rows),
-                      "method": sim.tol.method}
+                      "method": sim.method}
     return RunResult(scenario, cols, events, summary)
 
 

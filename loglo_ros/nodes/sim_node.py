@@ -173,6 +173,11 @@ class SimNode(ros.Node):
         self._last_phase: str | None = None
         self._last_rate = 0.0
         self._sim = self._new_simulator(0.0)
+        if self._sim.compiled:
+            # compile the model (or load it from numba's disk cache) now, not in the first tick
+            w0 = time.perf_counter()
+            self._sim.copy().advance_to(0.05)
+            self.get_logger().info(f"compiled model ready in {time.perf_counter() - w0:.2f} s")
         self.last_valid: SimState = self._sim.state
 
         qos = tp.qos_for

@@ -1,0 +1,182 @@
+"""The compiled integration path of the Simulator: RODAS (:mod:`.rodas`) on the numba kernels.
+
+:class:`~loglo_ros.model.hybrid.Simulator` keeps the phase machine (guards, reset maps,
+inputs, pieces of solution) in Python and hands each segment's continuous integration to
+:class:`CompiledModel`: the right-hand side, the guards and the output quantities of the
+hydraulic model compiled by :mod:`.kernels`, equal to the Python functions of
+:mod:`.hybrid` to ~1e-12 (``test_model_kernels.py``). Python then sees one call per batch of
+steps instead of one per step and one per evaluation. Kinematic mode (prescribed arm
+trajectories, ``hydraulics=False``) has no compiled kernels and stays on scipy.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numba as nb
+import numpy as np
+
+from . import kernels
+from .rodas import Rodas, initial_step, run
+from .scenario import Schedule, Trigger
+from .stability import Phase
+
+__all__ = ["CompiledModel", "flush_if_stale", "source_digest", "warm_up"]
+
+@nb.njit(cache=True)
+def _run_hydraulic(y, P, S, st, t_bound, t_stop, rtol, atol, max_step, nonautonomous, gdir,
+                   g_old, buf_t, buf_y0, buf_y1, buf_h2, buf_h3):
+    """:func:`.rodas.run` on the hydraulic model's kernels (bound at compile time)."""
+    return run(kernels.rhs, kernels.guards, y, P, S, st, t_bound, t_stop, rtol, atol,
+               max_step, nonautonomous, gdir, g_old, buf_t, buf_y0, buf_y1, buf_h2, buf_h3)
+
+
+@nb.njit(cache=True)
+def _initial_step_hydraulic(t, y, P, S, rtol, atol, h_max, st):
+    """:func:`.rodas.initial_step` on the hydraulic right-hand side."""
+    return initial_step(kernels.rhs, t, y, P, S, rtol, atol, h_max, st)
+
+
+#: the files whose code the cached wrappers above compile in besides this one
+DEPENDS = ("kernels.py", "rodas.py")
+
+
+def source_digest(paths: Iterable[Path]) -> str:
+    """A digest of the files' contents (what the compiled code was built from)."""
+    h = hashlib.sha256()
+    for p in paths:
+        h.update(Path(p).read_bytes())
+    return h.hexdigest()[:20]
+
+
+def flush_if_stale(dispatchers: Iterable[Any], digest: str) -> list[Any]:
+    """Empty the disk cache of each numba dispatcher not built from ``digest``; return those.
+
+    numba validates a cached function against the file that defines it only, so a change to
+    :mod:`.kernels` or :mod:`.rodas` alone (a researcher editing the model in a source or
+    ``--symlink-install`` tree) would leave the wrappers here running the old code. Each
+    cache directory keeps a stamp of the digest it was built from; a differing stamp flushes
+    the cache index, and numba compiles afresh on the next call. Unwritable caches are left
+    to numba (it then does not cache at all).
+    """
+    flushed = []
+    for d in dispatchers:
+        cache = getattr(d, "_cache", None)
+        path = getattr(cache, "cache_path", None)
+        if not path:
+            continue
+        stamp = Path(path) / f"{d.py_func.__module__}.{d.py_func.__name__}.depends"
+        try:
+            old = stamp.read_text(encoding="ascii").strip()
+        except OSError:
+            old = None
+        if old != digest:
+            cache.flush()
+            flushed.append(d)
+            try:
+                stamp.write_text(digest + "\n", encoding="ascii")
+            except OSError:
+                pass
+    return flushed
+
+
+flush_if_stale((_run_hydraulic, _initial_step_hydraulic),
+               source_digest(Path(__file__).with_name(f) for f in DEPENDS))
+
+
+class CompiledModel:
+    """The compiled model of one Simulator: packed parameters per payload, the RODAS solver.
+
+    ``plant``: the Simulator's :class:`~loglo_ros.model.monitor.ModelPlant`; ``hyd``: its
+    :class:`~loglo_ros.model.hydraulics.HydraulicParams`; ``tol``: its
+    :class:`~loglo_ros.model.hybrid.Tolerances`. Not shared between Simulator copies (the
+    solver's work arrays are state); the packed parameters are read-only and may be.
+    """
+
+    def __init__(self, plant: Any, hyd: Any, tol: Any, n: int,
+                 packed: dict[float, np.ndarray] | None = None) -> None:
+        self.plant = plant
+        self.hyd = hyd
+        self.solver = Rodas(kernels.rhs, kernels.guards, n, rtol=tol.rtol, atol=tol.atol(n),
+                            max_step=tol.max_step, capacity=tol.step_batch,
+                            compiled_run=_run_hydraulic,
+                            compiled_initial_step=_initial_step_hydraulic)
+        self._packed = packed if packed is not None else {}
+        self._out = np.empty(kernels.N_OUTPUTS)
+        self._g = np.empty(0)
+        self._g_key: tuple[float, bytes, int] | None = None
+        self._S_out: dict[int, np.ndarray] = {}
+
+    @property
+    def packed(self) -> dict[float, np.ndarray]:
+        """The packed parameters by payload (kg), to share with a copy."""
+        return self._packed
+
+    def params(self, payload_mass: float) -> np.ndarray:
+        """``P`` of :mod:`.kernels` for ``payload_mass`` (kg), packed once per payload."""
+        P = self._packed.get(payload_mass)
+        if P is None:
+            if len(self._packed) > 16:
+                self._packed.clear()
+            P = self._packed[payload_mass] = kernels.pack_params(self.plant, self.hyd,
+                                                                 payload_mass)
+        return P
+
+    def segment(self, phase: Phase, t: float, boom: Schedule, stick: Schedule,
+                triggers: Sequence[Trigger]) -> tuple[np.ndarray, bool]:
+        """``S`` of :mod:`.kernels` for a segment starting at ``t`` (s), and a flag.
+
+        The flag says the segment is non-autonomous: a command ramps within it.
+        """
+        polys = [kernels.schedule_poly(sched, t, t_ref=t)[1] for sched in (boom, stick)]
+        S = kernels.pack_segment(kernels.phase_code(phase), t, polys[0], polys[1], triggers)
+        nonauto = any(c != 0.0 for p in polys for c in p[1:])
+        return S, nonauto
+
+    def guard_values(self, t: float, y: np.ndarray, P: np.ndarray, S: np.ndarray
+                     ) -> np.ndarray:
+        """Every guard of the segment at ``(t, y)`` (the last answer is remembered)."""
+        y = np.ascontiguousarray(y, dtype=float)
+        key = (t, y.tobytes(), id(S))
+        if key != self._g_key:
+            g = np.empty(kernels.n_guards(S))
+            kernels.guards(t, y, P, S, g)
+            self._g = g
+            self._g_key = key
+        return self._g
+
+    def outputs(self, t: float, y: np.ndarray, phase: Phase, payload_mass: float
+                ) -> np.ndarray:
+        """The 11 output quantities of :func:`kernels.outputs` (a view, copy to keep)."""
+        code = kernels.phase_code(phase)
+        S = self._S_out.get(code)
+        if S is None:
+            zero = (0.0,) * 6
+            S = self._S_out[code] = kernels.pack_segment(code, 0.0, zero, zero, ())
+        kernels.outputs(t, np.ascontiguousarray(y, dtype=float), self.params(payload_mass), S,
+                        self._out)
+        return self._out
+
+
+def warm_up() -> float:
+    """Compile (or load from numba's disk cache) everything the compiled path runs; seconds.
+
+    A first run in a new environment compiles for about 15 s; later processes load the cache
+    in about a second. Call it before timing-sensitive work (tests that start nodes as
+    subprocesses, a benchmark) so that none of them pays the compilation inside its timeout.
+    """
+    import time
+
+    from ..paths import data_path
+    from .hybrid import Simulator
+    from .params import load_machine
+
+    t0 = time.perf_counter()
+    machine = load_machine(data_path("msg_config", "machines", "cat215b.yaml"))
+    sim = Simulator(machine, boom_angle=0.5, stick_angle=-1.5, payload_mass=1000.0)
+    sim.set_command(boom=0.8, stick=-0.8)
+    sim.advance_to(0.05)
+    return time.perf_counter() - t0
