@@ -2,7 +2,7 @@
 
     python benchmarks/soak_run.py load [--rate 1000] [--duration 60]
     python benchmarks/soak_run.py memory [--duration 600]
-    python benchmarks/soak_run.py deadline [--rate 500] [--duration 20] [--hogs N]
+    python benchmarks/soak_run.py deadline [--rate 2000] [--duration 20] [--hogs N]
 
 ``load`` measures both the shipped sensor-data subscription (best effort, depth 5) and a
 reliable keep-last 1000 one. ``deadline`` runs once without and once with the CPU hog.
@@ -43,7 +43,7 @@ def main(argv: list[str] | None = None) -> int:
     else:
         print(soak_tools.DEADLINE_HEADER)
         for hogs in (0, ns.hogs):
-            r = soak_tools.deadline_run(hogs=hogs, rate_hz=ns.rate or 500.0,
+            r = soak_tools.deadline_run(hogs=hogs, rate_hz=ns.rate or 2000.0,
                                         duration=ns.duration or 20.0, seed="benchdl")
             print(r.row(), flush=True)
     return 0

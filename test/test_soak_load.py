@@ -57,14 +57,16 @@ def test_sim_and_monitor_soak_without_memory_growth(tmp_path):
 
 
 def test_sim_reports_deadline_misses_in_diagnostics_under_cpu_load(tmp_path):
-    r = soak_tools.deadline_run(rate_hz=500.0, duration=20.0, seed="deadline",
+    r = soak_tools.deadline_run(rate_hz=2000.0, duration=20.0, seed="deadline",
                                 log_dir=tmp_path)
     print(soak_tools.DEADLINE_HEADER)
     print(r.row())
     slipped = float(r.values["sim_time_slipped"])
     achieved = float(r.values["real_time_factor_achieved"])
-    # the machine could not keep real time: the numbers say so ...
-    assert slipped > 0.0 or achieved < 0.99, r.values
+    # the machine could not keep real time: the numbers say so (2000 Hz since the compiled
+    # model: at 500 Hz it now nearly keeps up under the hogs; with the cores idle it slips
+    # about 0.03 s in 10 s at 2000 Hz, so 0.5 s is the load's doing) ...
+    assert slipped > 0.5 or achieved < 0.95, r.values
     # ... and so does the status a diagnostics aggregator shows: a WARN naming it
     assert r.level >= 1, f"level {r.level} ({r.message!r}) while {slipped:g} s slipped"
     assert any(w in r.message.lower() for w in ("slip", "real time", "real-time",
