@@ -905,12 +905,7 @@ class Simulator:
     def _launch_compiled(self, t: float, y: np.ndarray, phase: Phase, t_bound: float,
                          first_step: float | None) -> None:
         """Start the compiled RODAS solver on a segment (guards compiled too)."""
-        from .engine import CompiledModel
-
-        eng = self._engine
-        if eng is None:
-            eng = self._engine = CompiledModel(self._ctx.plant, self._ctx.hyd, self.tol,
-                                               len(y), packed=self._packed)
+        eng = self._compiled_model()
         inp = self._inp
         P = eng.params(inp.payload_mass)
         S, nonauto = eng.segment(phase, t, inp.boom_command, inp.stick_command,
@@ -1217,7 +1212,7 @@ class Simulator:
         acc_base = 0.0
         measures: list[float] | None = None   # M_f, M_r, energy stability, Force-Angle
         if self.compiled and piece.phase in _MOVING:
-            out = self._engine_for(piece).outputs(t, y, piece.phase, inp.payload_mass).tolist()
+            out = self._compiled_model().outputs(t, y, piece.phase, inp.payload_mass).tolist()
             tau4, tau5, acc_base, a4, a5 = out[:5]
             measures = out[5:]
         elif piece.phase in (Phase.TIP_FRONT, Phase.TIP_REAR):
@@ -1262,8 +1257,8 @@ class Simulator:
             payload_mass=inp.payload_mass, base_tilt_acc=acc_base, boom_acc=float(a4),
             stick_acc=float(a5), events=events)
 
-    def _engine_for(self, piece: _Piece) -> Any:
-        """The compiled model (built if a copy has not launched its own yet)."""
+    def _compiled_model(self) -> Any:
+        """This simulator's compiled model, built on first use (a copy builds its own)."""
         if self._engine is None:
             from .engine import CompiledModel
 
