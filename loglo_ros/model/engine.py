@@ -26,6 +26,7 @@ from .stability import Phase
 
 __all__ = ["CompiledModel", "flush_if_stale", "source_digest", "warm_up"]
 
+
 @nb.njit(cache=True)
 def _run_hydraulic(y, P, S, st, t_bound, t_stop, rtol, atol, max_step, nonautonomous, gdir,
                    g_old, buf_t, buf_y0, buf_y1, buf_h2, buf_h3):

@@ -66,7 +66,6 @@ import numba
 import numpy as np
 
 from .dynamics import folded_stick
-from .kinematics import FRONT, REAR
 from .scenario import SIGNALS, Schedule, Trigger
 from .stability import Phase
 
@@ -222,13 +221,9 @@ def pack_params(plant: Any, hyd: Any, payload_mass: float) -> np.ndarray:
         raise ValueError("hyd: the kernels need the machine's hydraulics (hydraulics=True)")
     m1, mf, mr = plant.models(m_p)
     machine = plant.machine
-    # the grid part of ModelPlant.tipping_angle, as the plant caches it for this payload
-    lim = machine.limits
-    q4, q5 = lim.boom_angle[0], lim.stick_angle[0]
-    plant.tipping_angle(Phase.TIP_FRONT, q4, q5, m_p)
-    plant.tipping_angle(Phase.TIP_REAR, q4, q5, m_p)
-    best_f = plant._tip[(FRONT, m_p)]  # noqa: SLF001 - the plant's own cache
-    best_r = plant._tip[(REAR, m_p)]  # noqa: SLF001
+    # the grid part of ModelPlant.tipping_angle for this payload
+    best_f = plant.grid_tipping_angle(Phase.TIP_FRONT, m_p)
+    best_r = plant.grid_tipping_angle(Phase.TIP_REAR, m_p)
     stick = folded_stick(machine, m_p)
     ef, er = plant.edge[Phase.TIP_FRONT], plant.edge[Phase.TIP_REAR]
     vals: list[float] = []

@@ -160,6 +160,18 @@ class ModelPlant:
         from .stability import tipping_angle
 
         name = FRONT if edge is Phase.TIP_FRONT else REAR
+        here = tipping_angle(self.machine, q4, q5, m_p, name, slope=self.slope)
+        return max(self.grid_tipping_angle(edge, m_p),
+                   here if edge is Phase.TIP_FRONT else -here)
+
+    def grid_tipping_angle(self, edge: Phase, m_p: float) -> float:
+        """The pose-independent part of :meth:`tipping_angle` (rad, cached per payload).
+
+        The largest tilt magnitude over the 9 x 9 grid of arm poses within the joint limits.
+        """
+        from .stability import tipping_angle
+
+        name = FRONT if edge is Phase.TIP_FRONT else REAR
         key = (name, m_p)
         best = self._tip.get(key)
         if best is None:
@@ -172,8 +184,7 @@ class ModelPlant:
                     t = tipping_angle(self.machine, a, b, m_p, name, slope=self.slope)
                     best = max(best, t if edge is Phase.TIP_FRONT else -t)
             self._tip[key] = best
-        here = tipping_angle(self.machine, q4, q5, m_p, name, slope=self.slope)
-        return max(best, here if edge is Phase.TIP_FRONT else -here)
+        return best
 
     def impact(self, edge: Phase, q4: float, q5: float, w: float, v4: float, v5: float,
                m_p: float, *, arm_locked: bool) -> Any:
