@@ -21,7 +21,7 @@ import numpy as np
 
 from . import kernels
 from .rodas import Rodas, initial_step, run
-from .scenario import Schedule, Trigger
+from .scenario import Trigger
 from .stability import Phase
 
 __all__ = ["CompiledModel", "flush_if_stale", "source_digest", "warm_up"]
@@ -111,11 +111,6 @@ class CompiledModel:
         self._g_key: tuple[float, bytes, int] | None = None
         self._S_out: dict[int, np.ndarray] = {}
 
-    @property
-    def packed(self) -> dict[float, np.ndarray]:
-        """The packed parameters by payload (kg), to share with a copy."""
-        return self._packed
-
     def params(self, payload_mass: float) -> np.ndarray:
         """``P`` of :mod:`.kernels` for ``payload_mass`` (kg), packed once per payload."""
         P = self._packed.get(payload_mass)
@@ -126,16 +121,17 @@ class CompiledModel:
                                                                  payload_mass)
         return P
 
-    def segment(self, phase: Phase, t: float, boom: Schedule, stick: Schedule,
+    def segment(self, phase: Phase, t: float, inp: Any,
                 triggers: Sequence[Trigger]) -> tuple[np.ndarray, bool]:
         """``S`` of :mod:`.kernels` for a segment starting at ``t`` (s), and a flag.
 
-        The flag says the segment is non-autonomous: a command ramps within it.
+        ``inp``: the segment's ``hybrid.Inputs``. The flag says the segment is non-autonomous:
+        a command ramps within it (a command polynomial has a term beyond the constant).
         """
-        polys = [kernels.schedule_poly(sched, t, t_ref=t)[1] for sched in (boom, stick)]
-        S = kernels.pack_segment(kernels.phase_code(phase), t, polys[0], polys[1], triggers)
-        nonauto = any(c != 0.0 for p in polys for c in p[1:])
-        return S, nonauto
+        S = kernels.segment_from_inputs(phase, t, inp, triggers)
+        ramps = (S[kernels.S_BOOM + 1:kernels.S_BOOM + 6],
+                 S[kernels.S_STICK + 1:kernels.S_STICK + 6])
+        return S, bool(any(r.any() for r in ramps))
 
     def guard_values(self, t: float, y: np.ndarray, P: np.ndarray, S: np.ndarray
                      ) -> np.ndarray:

@@ -908,8 +908,7 @@ class Simulator:
         eng = self._compiled_model()
         inp = self._inp
         P = eng.params(inp.payload_mass)
-        S, nonauto = eng.segment(phase, t, inp.boom_command, inp.stick_command,
-                                 self._armed_triggers())
+        S, nonauto = eng.segment(phase, t, inp, self._armed_triggers())
         self._seg = (P, S)
         self._guards = self._make_guards(phase)
         g0 = [g.fn(t, y) for g in self._guards]

@@ -48,7 +48,6 @@ __all__ = [
     "FULL",
     "GUARD",
     "REACHED",
-    "RUNNING",
     "N_STATS",
     "dense_at",
     "DenseSteps",
@@ -89,7 +88,6 @@ UROUND = 2.220446049250313e-16
 SQRT_UROUND = math.sqrt(UROUND)
 
 # -- status codes of run() ---------------------------------------------------------------------
-RUNNING = 0    # (internal)
 REACHED = 1    # the last step ends at or after t_stop
 FINISHED = 2   # the last step ends exactly at t_bound
 GUARD = 3      # the last step holds a guard crossing (or a guard left zero in its direction)
