@@ -15,7 +15,7 @@ from collections.abc import Sequence
 import numba as nb
 import numpy as np
 
-from . import kernels
+from . import jacobian, kernels
 from .integrators import Tolerances
 from .jit import direct, flush_stale
 from .modes import Inputs, Phase, Plant, phase_code, segment_from_inputs
@@ -31,10 +31,14 @@ def _run_hydraulic(y: np.ndarray, P: kernels.ModelParams, S: np.ndarray, st: np.
                    max_step: float, nonautonomous: bool, gdir: np.ndarray, g_old: np.ndarray,
                    buf_t: np.ndarray, buf_y0: np.ndarray, buf_y1: np.ndarray,
                    buf_h2: np.ndarray, buf_h3: np.ndarray) -> tuple[int, int]:
-    """:func:`.rodas.run` on the hydraulic model's kernels (bound at compile time)."""
-    out: tuple[int, int] = run(kernels.rhs, kernels.guards, y, P, S, st, t_bound, t_stop, rtol,
-                               atol, max_step, nonautonomous, gdir, g_old, buf_t, buf_y0,
-                               buf_y1, buf_h2, buf_h3)
+    """:func:`.rodas.run` on the hydraulic model's kernels (bound at compile time).
+
+    The Jacobian is :func:`.jacobian.hydraulic_jacobian` (forward differences on the parts
+    of the right-hand side, over the states each part reads).
+    """
+    out: tuple[int, int] = run(kernels.rhs, kernels.guards, jacobian.hydraulic_jacobian, y, P,
+                               S, st, t_bound, t_stop, rtol, atol, max_step, nonautonomous, gdir,
+                               g_old, buf_t, buf_y0, buf_y1, buf_h2, buf_h3)
     return out
 
 
@@ -103,6 +107,7 @@ class CompiledModel:
         self.plant = plant
         self.solver = Rodas(kernels.rhs, kernels.guards, n, rtol=tol.rtol, atol=tol.atol(n),
                             max_step=tol.max_step, capacity=tol.step_batch,
+                            jac=jacobian.hydraulic_jacobian,
                             compiled_run=direct(_run_hydraulic),
                             compiled_initial_step=direct(_initial_step_hydraulic))
         self._out = np.empty(kernels.N_OUTPUTS)

@@ -51,6 +51,7 @@ __all__ = [
     "REACHED",
     "N_STATS",
     "dense_at",
+    "dense_jacobian",
     "DenseSteps",
     "Rodas",
     "dense_many",
@@ -200,6 +201,40 @@ def initial_step(fun: Any, t: float, y: np.ndarray, P: Any, S: np.ndarray, rtol:
     return h if h < h_max else h_max
 
 
+_DENSE_JACOBIANS: dict[Any, Any] = {}
+
+
+def dense_jacobian(fun: Any) -> Any:
+    """A compiled ``jac(t, y, P, S, f0, delt, J) -> cost`` of ``fun`` by dense differences.
+
+    One forward difference of ``fun`` per state: ``J[:, j] = (fun(y + delt_j e_j) - f0) /
+    delt_j`` (``f0 = fun(t, y)``, ``(y + delt) - y == delt``); ``y`` is perturbed in place and
+    restored; the cost is n evaluations. ``fun`` is bound at compile time (one function per
+    ``fun``, remembered), so :func:`run` calls a Jacobian of the same signature whatever
+    the problem.
+    """
+    jac = _DENSE_JACOBIANS.get(fun)
+    if jac is not None:
+        return jac
+
+    @nb.njit  # not cached: specialised on ``fun`` (see run)
+    def _dense(t: float, y: np.ndarray, P: Any, S: np.ndarray, f0: np.ndarray,
+               delt: np.ndarray, J: np.ndarray) -> int:
+        n: int = y.shape[0]
+        fd = np.empty(n)
+        for j in range(n):
+            ysafe = y[j]
+            y[j] = ysafe + delt[j]
+            fun(t, y, P, S, fd)
+            for i in range(n):
+                J[i, j] = (fd[i] - f0[i]) / delt[j]
+            y[j] = ysafe
+        return n
+
+    _DENSE_JACOBIANS[fun] = _dense
+    return _dense
+
+
 @nb.njit(cache=True)
 def _crossed(direction: float, a: float, b: float) -> bool:
     """Tell whether a guard went from ``a`` to ``b`` across zero in ``direction``.
@@ -216,7 +251,7 @@ def _crossed(direction: float, a: float, b: float) -> bool:
 
 
 @nb.njit  # not cached: see below
-def run(fun: Any, gfun: Any, y: np.ndarray, P: Any, S: np.ndarray, st: np.ndarray,
+def run(fun: Any, gfun: Any, jfun: Any, y: np.ndarray, P: Any, S: np.ndarray, st: np.ndarray,
         t_bound: float, t_stop: float, rtol: float, atol: np.ndarray, max_step: float,
         nonautonomous: bool, gdir: np.ndarray, g_old: np.ndarray,
         buf_t: np.ndarray, buf_y0: np.ndarray, buf_y1: np.ndarray, buf_h2: np.ndarray,
@@ -226,11 +261,16 @@ def run(fun: Any, gfun: Any, y: np.ndarray, P: Any, S: np.ndarray, st: np.ndarra
     ``st``: the persistent solver state (time, next step, controller memory, counters; see the
     ``ST_*`` offsets); ``g_old``: the guard values at the start (updated in place to the values
     at the end of the last step without a crossing); ``gdir``: each guard's direction (+1 up,
-    -1 down, 0 either). Steps are written to the buffers from row 0. Returns
+    -1 down, 0 either). ``jfun``: a compiled ``jfun(t, y, P, S, f0, delt, J) -> cost``
+    that writes ``J = df/dy`` at ``(t, y)`` (``f0 = fun(t, y)``; ``delt``: the increment of
+    each state for forward differences) and returns its cost in ``fun`` evaluations:
+    :func:`dense_jacobian` of ``fun`` (one ``fun`` per state), or one that knows the coupling
+    (:mod:`.jacobian`).
+    Steps are written to the buffers from row 0. Returns
     ``(steps written, status)``; on GUARD the last row is the step with the crossing and
     ``y``/``st[ST_T]`` are at its end.
 
-    Not cached on disk by itself: numba compiles it once per pair of functions passed in, and
+    Not cached on disk by itself: numba compiles it once per set of functions passed in, and
     its disk cache would check only this file, not the files that define ``fun`` and ``gfun``
     (a changed right-hand side would run its old compiled code). A caller that binds the
     functions in a cached wrapper (:mod:`.engine`) guards that wrapper's cache instead.
@@ -244,6 +284,7 @@ def run(fun: Any, gfun: Any, y: np.ndarray, P: Any, S: np.ndarray, st: np.ndarra
     f0 = np.empty(n)
     ft = np.empty(n)
     fd = np.empty(n)
+    dl = np.empty(n)
     yt = np.empty(n)
     k1 = np.empty(n)
     k2 = np.empty(n)
@@ -268,14 +309,8 @@ def run(fun: Any, gfun: Any, y: np.ndarray, P: Any, S: np.ndarray, st: np.ndarra
             # relative increments on the scale where atol takes over from rtol (a pressure of
             # 1e7 Pa moves by ~0.15 Pa): rodas.f's sqrt(uround max(1e-5, |y|)) is made for
             # states of order one and drowns the difference in rounding at 1e7
-            delt = SQRT_UROUND * max(abs(ysafe), atol[j] / rtol)
-            y[j] = ysafe + delt
-            delt = y[j] - ysafe
-            fun(t, y, P, S, fd)
-            for i in range(n):
-                J[i, j] = (fd[i] - f0[i]) / delt
-            y[j] = ysafe
-        st[ST_NFEV] += n + 1
+            dl[j] = (ysafe + SQRT_UROUND * max(abs(ysafe), atol[j] / rtol)) - ysafe
+        st[ST_NFEV] += jfun(t, y, P, S, f0, dl, J) + 1
         st[ST_NJAC] += 1
         if nonautonomous:
             delt = math.sqrt(UROUND * max(1e-5, abs(t)))
@@ -456,7 +491,9 @@ class Rodas:
 
     ``fun``/``gfun``: numba-compiled ``(t, y, P, S, out)`` functions (right-hand side, guards);
     ``n``: the state size; ``rtol``, ``atol`` (n,), ``max_step`` (s) as scipy's solvers;
-    ``capacity``: steps kept per :meth:`advance` call. One object serves any number of
+    ``capacity``: steps kept per :meth:`advance` call; ``jac``: ``None`` (dense forward
+    differences, :func:`dense_jacobian`) or a compiled Jacobian
+    ``jac(t, y, P, S, f0, delt, J) -> cost`` (see :func:`run`). One object serves any number of
     segments (:meth:`launch`): its work arrays are allocated once. ``compiled_run``: optional,
     :func:`run` with ``fun`` and ``gfun`` bound inside a compiled function (the arguments of
     :func:`run` after ``gfun``): numba then need not type the two functions at every call
@@ -465,10 +502,11 @@ class Rodas:
     """
 
     def __init__(self, fun: Any, gfun: Any, n: int, *, rtol: float, atol: np.ndarray,
-                 max_step: float, capacity: int = 256, compiled_run: Any = None,
-                 compiled_initial_step: Any = None) -> None:
+                 max_step: float, capacity: int = 256, jac: Any = None,
+                 compiled_run: Any = None, compiled_initial_step: Any = None) -> None:
         self.fun = fun
         self.gfun = gfun
+        self.jac = dense_jacobian(fun) if jac is None else jac
         self._run = compiled_run
         self._initial_step = compiled_initial_step
         self.n = n
@@ -551,7 +589,8 @@ class Rodas:
         args = (self.y, self.P, self.S, self.st, self.t_bound, float(t_stop), self.rtol,
                 self.atol, self.max_step, self.nonautonomous, self.gdir, self.g_old,
                 self.buf_t, self.buf_y0, self.buf_y1, self.buf_h2, self.buf_h3)
-        out = self._run(*args) if self._run is not None else run(self.fun, self.gfun, *args)
+        out = (self._run(*args) if self._run is not None
+               else run(self.fun, self.gfun, self.jac, *args))
         return int(out[0]), int(out[1])
 
 

@@ -1,0 +1,144 @@
+"""The Jacobian of the hydraulic model's right-hand side, by forward differences on its parts.
+
+RODAS (:mod:`.rodas`) needs ``J = df/dy`` of :func:`.kernels.rhs` once per step. Dense forward
+differences cost one full right-hand side per state (12), each evaluating both hydraulic
+circuits (eqs. (10)-(16), ~90 % of a right-hand side's cost) and the arm's dynamics (eq. (1)).
+The coupling of the state is known, so each part is differenced only over what it reads:
+
+- rows ``TILT``, ``Q4``, ``Q5``: the velocities (1 on ``W`` in phase 2, 0 in phase 1; 1 on
+  ``V4``, ``V5``): exact;
+- rows ``W``, ``V4``, ``V5`` (the accelerations): eq. (1) with the torques of eqs. (15)-(16)
+  from the pressures (:func:`mechanics`: no valve, no flow), differenced over the joint
+  positions and rates (the base's only in phase 2: phase 1 holds the base) and the four
+  chamber pressures; the spools do not enter;
+- rows of a circuit (its two pressures and its spool): :func:`.hydraulics.circuit_rates` of
+  that circuit alone, differenced over the five states it reads (its joint's angle and rate,
+  its spool, its two pressures); the other circuit and the base do not enter.
+
+That is ten circuit evaluations (the cost of five right-hand sides) and about ten of the
+cheap mechanics per Jacobian, against twelve right-hand sides. The increments are the
+caller's (``delt``, as RODAS's dense differences take them), so each column is the same
+forward difference the dense Jacobian would take, restricted to the rows that can change;
+``test_model_jacobian.py`` compares it with a dense central-difference Jacobian at random
+states of every phase (a missed coupling fails there).
+"""
+
+import numpy as np
+
+from .hydraulics import circuit_rates
+from .jit import flush_stale, jit
+from .kernels import (
+    PBI,
+    PBO,
+    PSI,
+    PSO,
+    Q4,
+    Q5,
+    S_BOOM,
+    S_PHASE,
+    S_STICK,
+    SB,
+    SS,
+    STABLE,
+    TILT,
+    V4,
+    V5,
+    ModelParams,
+    W,
+    command,
+    phase1_accelerations,
+    phase2_accelerations,
+    torques,
+)
+
+__all__ = ["JACOBIAN_COST", "hydraulic_jacobian", "mechanics"]
+
+#: what one :func:`hydraulic_jacobian` costs, in right-hand-side evaluations (ten circuit
+#: evaluations, two per right-hand side; the mechanics are an order of magnitude cheaper)
+JACOBIAN_COST = 5
+
+
+@jit
+def mechanics(y: np.ndarray, P: ModelParams, phase: int) -> tuple[float, float, float]:
+    """(tilt acc, a4, a5) rad/s^2 of the mode ``phase`` with the torques from the pressures.
+
+    The acceleration rows of :func:`.kernels.rhs` (phase 1: the base holds, tilt acc 0).
+    """
+    tau4, tau5 = torques(y, P)
+    if phase == STABLE:
+        a4, a5 = phase1_accelerations(P, y[Q4], y[Q5], y[V4], y[V5], tau4, tau5)
+        return 0.0, a4, a5
+    return phase2_accelerations(P, phase, y[TILT], y[Q4], y[Q5], y[W], y[V4], y[V5], tau4,
+                                tau5)
+
+
+@jit
+def _circuit_block(P: ModelParams, boom: bool, y: np.ndarray, u: float, f0: np.ndarray,
+                   delt: np.ndarray, J: np.ndarray) -> None:
+    """The rows of one circuit (pressures in, out, spool) over the five states it reads."""
+    if boom:
+        c = P.boom
+        iq, iv, i_s, ipi, ipo = Q4, V4, SB, PBI, PBO
+    else:
+        c = P.stick
+        iq, iv, i_s, ipi, ipo = Q5, V5, SS, PSI, PSO
+    q, v, s, pi, po = y[iq], y[iv], y[i_s], y[ipi], y[ipo]
+    for k in range(5):
+        if k == 0:
+            j = iq
+        elif k == 1:
+            j = iv
+        elif k == 2:
+            j = i_s
+        elif k == 3:
+            j = ipi
+        else:
+            j = ipo
+        d = delt[j]
+        dpi, dpo, ds, _, _ = circuit_rates(
+            P.supply, c, q + d if k == 0 else q, v + d if k == 1 else v,
+            s + d if k == 2 else s, pi + d if k == 3 else pi, po + d if k == 4 else po, u)
+        J[ipi, j] = (dpi - f0[ipi]) / d
+        J[ipo, j] = (dpo - f0[ipo]) / d
+        J[i_s, j] = (ds - f0[i_s]) / d
+
+
+@jit
+def hydraulic_jacobian(t: float, y: np.ndarray, P: ModelParams, S: np.ndarray,
+                       f0: np.ndarray, delt: np.ndarray, J: np.ndarray) -> int:
+    """``J`` (12, 12) = df/dy of :func:`.kernels.rhs` at ``(t, y)`` by forward differences.
+
+    ``f0``: ``rhs(t, y)``; ``delt`` (12): the increment of each state (already rounded:
+    ``(y + delt) - y == delt``); ``y`` is perturbed in place and restored. Returns the cost
+    in right-hand-side evaluations (:data:`JACOBIAN_COST`).
+    """
+    n = y.shape[0]
+    for i in range(n):
+        for j in range(n):
+            J[i, j] = 0.0
+    phase = int(S[S_PHASE])
+    moving_base = phase != STABLE
+    if moving_base:
+        J[TILT, W] = 1.0
+    J[Q4, V4] = 1.0
+    J[Q5, V5] = 1.0
+    # the accelerations: eq. (1) over the joints and the chamber pressures
+    b0, b4, b5 = mechanics(y, P, phase)
+    for j in (TILT, Q4, Q5, W, V4, V5, PBI, PBO, PSI, PSO):
+        if not moving_base and (j == TILT or j == W):
+            continue
+        yj = y[j]
+        d = delt[j]
+        y[j] = yj + d
+        a0, a4, a5 = mechanics(y, P, phase)
+        y[j] = yj
+        J[W, j] = (a0 - b0) / d
+        J[V4, j] = (a4 - b4) / d
+        J[V5, j] = (a5 - b5) / d
+    # the circuits, each over what it reads
+    _circuit_block(P, True, y, command(S, S_BOOM, t), f0, delt, J)
+    _circuit_block(P, False, y, command(S, S_STICK, t), f0, delt, J)
+    return JACOBIAN_COST
+
+
+flush_stale()
