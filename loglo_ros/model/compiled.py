@@ -90,6 +90,8 @@ def sample_steps(ts: np.ndarray, t0: float, t1: float, buf_t: np.ndarray, buf_y0
 
 flush_stale((_run_hydraulic, _initial_step_hydraulic, sample_steps))
 
+_run = direct(_run_hydraulic)   # one per process: their entry points are found once
+_initial_step = direct(_initial_step_hydraulic)
 _guards = direct(kernels.guards)
 _outputs = direct(kernels.outputs)
 _sample_steps = direct(sample_steps)
@@ -108,8 +110,7 @@ class CompiledModel:
         self.solver = Rodas(kernels.rhs, kernels.guards, n, rtol=tol.rtol, atol=tol.atol(n),
                             max_step=tol.max_step, capacity=tol.step_batch,
                             jac=jacobian.hydraulic_jacobian,
-                            compiled_run=direct(_run_hydraulic),
-                            compiled_initial_step=direct(_initial_step_hydraulic))
+                            compiled_run=_run, compiled_initial_step=_initial_step)
         self._out = np.empty(kernels.N_OUTPUTS)
         self._g = np.empty(0)
         self._g_key: tuple[float, bytes, int] | None = None

@@ -23,6 +23,7 @@ import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from itertools import groupby
 from pathlib import Path
 from typing import Any
 
@@ -141,9 +142,11 @@ def run_scenario(scenario: Scenario, *, rate: float = 100.0, machine: Any | None
     if on_sample is None and bar is None:
         # the whole run at once: the columns computed per piece of solution (Simulator.sample)
         values, phases = sim.sample(times)
+        # the phase column from runs of one phase (an Enum's hash is Python code)
+        names = np.array([p.value for p, _ in groupby(phases)])
+        counts = [sum(1 for _ in run) for _, run in groupby(phases)]
         for f in CSV_FIELDS:
-            cols[f] = (np.array([p.value for p in phases]) if f == "phase"
-                       else values[f])
+            cols[f] = np.repeat(names, counts) if f == "phase" else values[f]
         n_rows = len(times)
     else:
         rows: list[SimState] = []
