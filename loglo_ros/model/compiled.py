@@ -19,7 +19,7 @@ from . import jacobian, kernels
 from .integrators import Tolerances
 from .jit import direct, flush_stale
 from .modes import Inputs, Phase, Plant, phase_code, segment_from_inputs
-from .rodas import DenseSteps, Rodas, dense_many, initial_step, run
+from .rodas import DenseSteps, Rodas, dense_many, run
 from .scenario import Trigger
 
 __all__ = ["SAMPLE_COLUMNS", "CompiledModel", "sample_steps"]
@@ -40,15 +40,6 @@ def _run_hydraulic(y: np.ndarray, P: kernels.ModelParams, S: np.ndarray, st: np.
                                S, st, t_bound, t_stop, rtol, atol, max_step, nonautonomous, gdir,
                                g_old, buf_t, buf_y0, buf_y1, buf_h2, buf_h3)
     return out
-
-
-@nb.njit(cache=True)
-def _initial_step_hydraulic(t: float, y: np.ndarray, P: kernels.ModelParams, S: np.ndarray,
-                            rtol: float, atol: np.ndarray, h_max: float, st: np.ndarray
-                            ) -> float:
-    """:func:`.rodas.initial_step` on the hydraulic right-hand side."""
-    h: float = initial_step(kernels.rhs, t, y, P, S, rtol, atol, h_max, st)
-    return h
 
 
 #: the columns :func:`sample_steps` writes, in order: the state, the outputs, the commands
@@ -88,10 +79,9 @@ def sample_steps(ts: np.ndarray, t0: float, t1: float, buf_t: np.ndarray, buf_y0
         out[i, ny + kernels.N_OUTPUTS + 1] = us
 
 
-flush_stale((_run_hydraulic, _initial_step_hydraulic, sample_steps))
+flush_stale((_run_hydraulic, sample_steps))
 
-_run = direct(_run_hydraulic)   # one per process: their entry points are found once
-_initial_step = direct(_initial_step_hydraulic)
+_run = direct(_run_hydraulic)   # one per process: its entry point is found once
 _guards = direct(kernels.guards)
 _outputs = direct(kernels.outputs)
 _sample_steps = direct(sample_steps)
@@ -110,7 +100,7 @@ class CompiledModel:
         self.solver = Rodas(kernels.rhs, kernels.guards, n, rtol=tol.rtol, atol=tol.atol(n),
                             max_step=tol.max_step, capacity=tol.step_batch,
                             jac=jacobian.hydraulic_jacobian,
-                            compiled_run=_run, compiled_initial_step=_initial_step)
+                            compiled_run=_run)
         self._out = np.empty(kernels.N_OUTPUTS)
         self._g = np.empty(0)
         self._g_key: tuple[float, bytes, int] | None = None

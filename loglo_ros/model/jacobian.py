@@ -26,7 +26,7 @@ states of every phase (a missed coupling fails there).
 import numpy as np
 
 from .hydraulics import circuit_rates
-from .jit import flush_stale, jit
+from .jit import flush_stale, jit_inline
 from .kernels import (
     PBI,
     PBO,
@@ -53,12 +53,15 @@ from .kernels import (
 
 __all__ = ["JACOBIAN_COST", "hydraulic_jacobian", "mechanics"]
 
+#: the states the accelerations are differenced over (the spools do not enter eq. (1))
+_MECH_COLUMNS = (TILT, Q4, Q5, W, V4, V5, PBI, PBO, PSI, PSO)
+
 #: what one :func:`hydraulic_jacobian` costs, in right-hand-side evaluations (ten circuit
 #: evaluations, two per right-hand side; the mechanics are an order of magnitude cheaper)
 JACOBIAN_COST = 5
 
 
-@jit
+@jit_inline
 def mechanics(y: np.ndarray, P: ModelParams, phase: int) -> tuple[float, float, float]:
     """(tilt acc, a4, a5) rad/s^2 of the mode ``phase`` with the torques from the pressures.
 
@@ -72,38 +75,7 @@ def mechanics(y: np.ndarray, P: ModelParams, phase: int) -> tuple[float, float, 
                                 tau5)
 
 
-@jit
-def _circuit_block(P: ModelParams, boom: bool, y: np.ndarray, u: float, f0: np.ndarray,
-                   delt: np.ndarray, J: np.ndarray) -> None:
-    """The rows of one circuit (pressures in, out, spool) over the five states it reads."""
-    if boom:
-        c = P.boom
-        iq, iv, i_s, ipi, ipo = Q4, V4, SB, PBI, PBO
-    else:
-        c = P.stick
-        iq, iv, i_s, ipi, ipo = Q5, V5, SS, PSI, PSO
-    q, v, s, pi, po = y[iq], y[iv], y[i_s], y[ipi], y[ipo]
-    for k in range(5):
-        if k == 0:
-            j = iq
-        elif k == 1:
-            j = iv
-        elif k == 2:
-            j = i_s
-        elif k == 3:
-            j = ipi
-        else:
-            j = ipo
-        d = delt[j]
-        dpi, dpo, ds, _, _ = circuit_rates(
-            P.supply, c, q + d if k == 0 else q, v + d if k == 1 else v,
-            s + d if k == 2 else s, pi + d if k == 3 else pi, po + d if k == 4 else po, u)
-        J[ipi, j] = (dpi - f0[ipi]) / d
-        J[ipo, j] = (dpo - f0[ipo]) / d
-        J[i_s, j] = (ds - f0[i_s]) / d
-
-
-@jit
+@jit_inline
 def hydraulic_jacobian(t: float, y: np.ndarray, P: ModelParams, S: np.ndarray,
                        f0: np.ndarray, delt: np.ndarray, J: np.ndarray) -> int:
     """``J`` (12, 12) = df/dy of :func:`.kernels.rhs` at ``(t, y)`` by forward differences.
@@ -122,22 +94,46 @@ def hydraulic_jacobian(t: float, y: np.ndarray, P: ModelParams, S: np.ndarray,
         J[TILT, W] = 1.0
     J[Q4, V4] = 1.0
     J[Q5, V5] = 1.0
-    # the accelerations: eq. (1) over the joints and the chamber pressures
-    b0, b4, b5 = mechanics(y, P, phase)
-    for j in (TILT, Q4, Q5, W, V4, V5, PBI, PBO, PSI, PSO):
-        if not moving_base and (j == TILT or j == W):
+    # the accelerations: eq. (1) over the joints and the chamber pressures (k = 0: the base
+    # point; one call site each keeps the compiled code small)
+    b0 = b4 = b5 = 0.0
+    for k in range(11):
+        j = _MECH_COLUMNS[k - 1] if k > 0 else 0
+        if k > 0 and not moving_base and (j == TILT or j == W):
             continue
         yj = y[j]
-        d = delt[j]
+        d = delt[j] if k > 0 else 0.0
         y[j] = yj + d
         a0, a4, a5 = mechanics(y, P, phase)
         y[j] = yj
+        if k == 0:
+            b0, b4, b5 = a0, a4, a5
+            continue
         J[W, j] = (a0 - b0) / d
         J[V4, j] = (a4 - b4) / d
         J[V5, j] = (a5 - b5) / d
-    # the circuits, each over what it reads
-    _circuit_block(P, True, y, command(S, S_BOOM, t), f0, delt, J)
-    _circuit_block(P, False, y, command(S, S_STICK, t), f0, delt, J)
+    # the circuits, each over the five states it reads (its joint's angle and rate, its spool,
+    # its two pressures); base values from f0
+    for c in range(2):
+        if c == 0:
+            rec = P.boom
+            iq, iv, i_s, ipi, ipo = Q4, V4, SB, PBI, PBO
+            u = command(S, S_BOOM, t)
+        else:
+            rec = P.stick
+            iq, iv, i_s, ipi, ipo = Q5, V5, SS, PSI, PSO
+            u = command(S, S_STICK, t)
+        q, v, s, pi, po = y[iq], y[iv], y[i_s], y[ipi], y[ipo]
+        for k in range(5):
+            j = iq if k == 0 else (iv if k == 1 else (i_s if k == 2 else (ipi if k == 3
+                                                                            else ipo)))
+            d = delt[j]
+            dpi, dpo, ds, _, _ = circuit_rates(
+                P.supply, rec, q + d if k == 0 else q, v + d if k == 1 else v,
+                s + d if k == 2 else s, pi + d if k == 3 else pi, po + d if k == 4 else po, u)
+            J[ipi, j] = (dpi - f0[ipi]) / d
+            J[ipo, j] = (dpo - f0[ipo]) / d
+            J[i_s, j] = (ds - f0[i_s]) / d
     return JACOBIAN_COST
 
 

@@ -166,7 +166,7 @@ def _rms(e: np.ndarray, y0: np.ndarray, y1: np.ndarray, rtol: float, atol: np.nd
     return math.sqrt(s / n)
 
 
-@nb.njit  # not cached: it is specialised on ``fun`` (see run)
+@nb.njit(inline="always")  # inlined into run: no compiled function of its own
 def initial_step(fun: Any, t: float, y: np.ndarray, P: Any, S: np.ndarray, rtol: float,
                  atol: np.ndarray, h_max: float, st: np.ndarray) -> float:
     """A first step size for order 4 (Hairer, Norsett & Wanner I, II.4; as scipy's rule)."""
@@ -259,7 +259,8 @@ def run(fun: Any, gfun: Any, jfun: Any, y: np.ndarray, P: Any, S: np.ndarray, st
     """Take RODAS steps from ``(st[ST_T], y)`` (``y`` updated in place) until a stop.
 
     ``st``: the persistent solver state (time, next step, controller memory, counters; see the
-    ``ST_*`` offsets); ``g_old``: the guard values at the start (updated in place to the values
+    ``ST_*`` offsets; a next step ``-h`` <= 0 asks for :func:`initial_step` of at most ``h``
+    first); ``g_old``: the guard values at the start (updated in place to the values
     at the end of the last step without a crossing); ``gdir``: each guard's direction (+1 up,
     -1 down, 0 either). ``jfun``: a compiled ``jfun(t, y, P, S, f0, delt, J) -> cost``
     that writes ``J = df/dy`` at ``(t, y)`` (``f0 = fun(t, y)``; ``delt``: the increment of
@@ -296,6 +297,8 @@ def run(fun: Any, gfun: Any, jfun: Any, y: np.ndarray, P: Any, S: np.ndarray, st
     g_new = np.empty(ng)
     t = st[ST_T]
     h = st[ST_H]
+    if h <= 0.0:   # launched without a first step: choose one of at most -h
+        h = initial_step(fun, t, y, P, S, rtol, atol, -h, st)
     written = 0
     while True:
         if written >= cap:
@@ -496,19 +499,19 @@ class Rodas:
     ``jac(t, y, P, S, f0, delt, J) -> cost`` (see :func:`run`). One object serves any number of
     segments (:meth:`launch`): its work arrays are allocated once. ``compiled_run``: optional,
     :func:`run` with ``fun`` and ``gfun`` bound inside a compiled function (the arguments of
-    :func:`run` after ``gfun``): numba then need not type the two functions at every call
-    from Python, which costs more than a short batch of steps; ``compiled_initial_step``
-    likewise for :func:`initial_step`.
+    :func:`run` after ``jfun``): numba then need not type the functions at every call
+    from Python, which costs more than a short batch of steps. Without ``first_step``,
+    :meth:`launch` leaves the first step to :func:`run` (:func:`initial_step` inside the
+    compiled loop: no second compiled entry point to build on a first run).
     """
 
     def __init__(self, fun: Any, gfun: Any, n: int, *, rtol: float, atol: np.ndarray,
                  max_step: float, capacity: int = 256, jac: Any = None,
-                 compiled_run: Any = None, compiled_initial_step: Any = None) -> None:
+                 compiled_run: Any = None) -> None:
         self.fun = fun
         self.gfun = gfun
         self.jac = dense_jacobian(fun) if jac is None else jac
         self._run = compiled_run
-        self._initial_step = compiled_initial_step
         self.n = n
         self.rtol = float(rtol)
         self.atol = np.ascontiguousarray(atol, dtype=float)
@@ -574,9 +577,7 @@ class Rodas:
         span = max(self.t_bound - t, 0.0)
         h_max = min(self.max_step, span) if span > 0.0 else self.max_step
         if first_step is None or not first_step > 0.0:
-            args = (t, self.y, self.P, self.S, self.rtol, self.atol, h_max, st)
-            h = (self._initial_step(*args) if self._initial_step is not None
-                 else initial_step(self.fun, *args))
+            h = -h_max   # run() chooses the first step (initial_step), at most h_max
         else:
             h = min(float(first_step), h_max)
         st[ST_H] = h
