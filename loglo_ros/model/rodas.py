@@ -43,6 +43,8 @@ from typing import Any
 import numba as nb
 import numpy as np
 
+from .jit import direct
+
 __all__ = [
     "FAILED",
     "FINISHED",
@@ -595,6 +597,9 @@ class Rodas:
         return int(out[0]), int(out[1])
 
 
+_dense_many = direct(dense_many)   # from Python: no numba dispatch per call (event location)
+
+
 class DenseSteps:
     """The dense output of consecutive RODAS steps (copied out of a solver's buffers).
 
@@ -616,12 +621,12 @@ class DenseSteps:
     def __call__(self, t: float) -> np.ndarray:
         """State at ``t`` (a new array)."""
         out = np.empty((1, self.y0.shape[1]))
-        dense_many(np.array([float(t)]), self.t, self.y0, self.y1, self.h2, self.h3, out)
+        _dense_many(np.array([float(t)]), self.t, self.y0, self.y1, self.h2, self.h3, out)
         return np.asarray(out[0])
 
     def many(self, ts: np.ndarray) -> np.ndarray:
         """States (len(ts), n) at the sorted times ``ts``."""
         ts = np.ascontiguousarray(ts, dtype=float)
         out = np.empty((ts.shape[0], self.y0.shape[1]))
-        dense_many(ts, self.t, self.y0, self.y1, self.h2, self.h3, out)
+        _dense_many(ts, self.t, self.y0, self.y1, self.h2, self.h3, out)
         return out
