@@ -7,11 +7,12 @@ Prints a table per scenario and integrator (``--methods``, default ``RODAS,LSODA
 compiled default and the scipy solver it replaced, run in the same process): the integration
 with output sampling at ``--rate`` (default 100 Hz, as the CLI), the best of ``--repeat`` runs
 by wall time, its CPU time (the same on an idle core, and less disturbed when the machine is
-shared), what the run cost (right-hand-side evaluations, Jacobian columns included; us/eval is
-CPU time per evaluation, everything included) and the speed-up of each method over the last
-one listed. numba's compilation is paid before the timing (one untimed warm-up run per
-method): a cold first run in a new environment adds its compile time once (cached on disk
-afterwards). ``--profile NAME`` runs one scenario under cProfile and prints where the time
+shared), what the run cost (right-hand-side evaluations, the Jacobians included as what they
+cost in right-hand sides, :data:`loglo_ros.model.jacobian.JACOBIAN_COST` each on RODAS;
+us/eval is CPU time per evaluation, everything included) and the speed-up of each method over
+the last one listed; the load averages before and after. numba's compilation is paid before
+the timing (one untimed warm-up run per method): a cold first run in a new environment adds
+its compile time once (cached on disk afterwards). ``--profile NAME`` runs one scenario under cProfile and prints where the time
 goes.
 
 Beside case 1 (``paper_case1_horizontal``) it prints the MuJoCo peer's real-time factor
@@ -22,6 +23,7 @@ real-time factor to the peer's.
 
 import argparse
 import cProfile
+import os
 import pstats
 import time
 from typing import Any
@@ -35,8 +37,18 @@ from loglo_ros.model.scenario import load_scenario
 from loglo_ros.paths import data_path
 
 
+def load_average() -> str:
+    """The 1, 5 and 15 min load averages (a figure under load is not a quiet-machine one)."""
+    try:
+        one, five, fifteen = os.getloadavg()
+    except OSError:
+        return "load average unknown"
+    return f"load average {one:.2f} {five:.2f} {fifteen:.2f}"
+
+
 def bench(rate: float, repeat: int, methods: list[str]) -> None:
     files = sorted(data_path("scenarios").glob("*.yaml"))
+    print(f"{load_average()} (before)")
     print(f"{'scenario':26s} {'method':>6s} {'sim s':>6s} {'wall s':>7s} {'x real':>7s} "
           f"{'cpu s':>6s} {'x (cpu)':>7s} {'RHS evals':>9s} {'us/eval':>8s} {'events':>6s} "
           f"{'speed-up':>8s}")
@@ -68,6 +80,7 @@ def bench(rate: float, repeat: int, methods: list[str]) -> None:
                   f"{walls[methods[-1]] / wall:7.1f}x")
         if f.stem == mujoco_peer.CASE1:
             peer_line(sc, machine, rows, repeat)
+    print(f"{load_average()} (after)")
 
 
 def peer_line(sc: Any, machine: Any, rows: list[Any], repeat: int) -> None:

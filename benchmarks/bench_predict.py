@@ -84,6 +84,7 @@ def _pct(xs: list[float], q: float) -> float:
 
 def bench(horizon: float, every: float, repeat: int) -> None:
     print(_pin_one_core())
+    print("load average {:.2f} {:.2f} {:.2f} (before)".format(*os.getloadavg()))
     cost_rows = []
     acc_rows = []
     for name in CASES:
@@ -154,6 +155,7 @@ def main() -> None:
     p.add_argument("--repeat", type=int, default=3)
     a = p.parse_args()
     bench(a.horizon, a.every, a.repeat)
+    print("\nload average {:.2f} {:.2f} {:.2f} (after)".format(*os.getloadavg()))
 
 
 if __name__ == "__main__":

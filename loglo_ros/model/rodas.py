@@ -544,7 +544,7 @@ class Rodas:
 
     @property
     def nfev(self) -> int:
-        """Right-hand-side evaluations so far (Jacobian columns included)."""
+        """Right-hand-side evaluations so far (each Jacobian counted as its ``jac``'s cost)."""
         return int(self.st[ST_NFEV])
 
     @property
