@@ -12,8 +12,8 @@ cost in right-hand sides, :data:`loglo_ros.model.jacobian.JACOBIAN_COST` each on
 us/eval is CPU time per evaluation, everything included) and the speed-up of each method over
 the last one listed; the load averages before and after. numba's compilation is paid before
 the timing (one untimed warm-up run per method): a cold first run in a new environment adds
-its compile time once (cached on disk afterwards). ``--profile NAME`` runs one scenario under cProfile and prints where the time
-goes.
+its compile time once (cached on disk afterwards). ``--profile NAME`` runs one scenario under
+cProfile and prints where the time goes.
 
 Beside case 1 (``paper_case1_horizontal``) it prints the MuJoCo peer's real-time factor
 (:func:`mujoco_peer.run_peer`: the same rigid bodies following case 1's joint trajectory,
