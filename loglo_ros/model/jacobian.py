@@ -25,36 +25,14 @@ states of every phase (a missed coupling fails there).
 
 import numpy as np
 
+from . import kernels as kn
 from .hydraulics import circuit_rates
 from .jit import flush_stale, jit_inline
-from .kernels import (
-    PBI,
-    PBO,
-    PSI,
-    PSO,
-    Q4,
-    Q5,
-    S_BOOM,
-    S_PHASE,
-    S_STICK,
-    SB,
-    SS,
-    STABLE,
-    TILT,
-    V4,
-    V5,
-    ModelParams,
-    W,
-    command,
-    phase1_accelerations,
-    phase2_accelerations,
-    torques,
-)
 
 __all__ = ["JACOBIAN_COST", "hydraulic_jacobian", "mechanics"]
 
 #: the states the accelerations are differenced over (the spools do not enter eq. (1))
-_MECH_COLUMNS = (TILT, Q4, Q5, W, V4, V5, PBI, PBO, PSI, PSO)
+_MECH_COLUMNS = (kn.TILT, kn.Q4, kn.Q5, kn.W, kn.V4, kn.V5, kn.PBI, kn.PBO, kn.PSI, kn.PSO)
 
 #: what one :func:`hydraulic_jacobian` costs, in right-hand-side evaluations (ten circuit
 #: evaluations, two per right-hand side; the mechanics are an order of magnitude cheaper)
@@ -62,21 +40,22 @@ JACOBIAN_COST = 5
 
 
 @jit_inline
-def mechanics(y: np.ndarray, P: ModelParams, phase: int) -> tuple[float, float, float]:
+def mechanics(y: np.ndarray, P: kn.ModelParams, phase: int) -> tuple[float, float, float]:
     """(tilt acc, a4, a5) rad/s^2 of the mode ``phase`` with the torques from the pressures.
 
     The acceleration rows of :func:`.kernels.rhs` (phase 1: the base holds, tilt acc 0).
     """
-    tau4, tau5 = torques(y, P)
-    if phase == STABLE:
-        a4, a5 = phase1_accelerations(P, y[Q4], y[Q5], y[V4], y[V5], tau4, tau5)
+    tau4, tau5 = kn.torques(y, P)
+    if phase == kn.STABLE:
+        a4, a5 = kn.phase1_accelerations(P, y[kn.Q4], y[kn.Q5], y[kn.V4], y[kn.V5], tau4,
+                                         tau5)
         return 0.0, a4, a5
-    return phase2_accelerations(P, phase, y[TILT], y[Q4], y[Q5], y[W], y[V4], y[V5], tau4,
-                                tau5)
+    return kn.phase2_accelerations(P, phase, y[kn.TILT], y[kn.Q4], y[kn.Q5], y[kn.W],
+                                   y[kn.V4], y[kn.V5], tau4, tau5)
 
 
 @jit_inline
-def hydraulic_jacobian(t: float, y: np.ndarray, P: ModelParams, S: np.ndarray,
+def hydraulic_jacobian(t: float, y: np.ndarray, P: kn.ModelParams, S: np.ndarray,
                        f0: np.ndarray, delt: np.ndarray, J: np.ndarray) -> int:
     """``J`` (12, 12) = df/dy of :func:`.kernels.rhs` at ``(t, y)`` by forward differences.
 
@@ -88,18 +67,18 @@ def hydraulic_jacobian(t: float, y: np.ndarray, P: ModelParams, S: np.ndarray,
     for i in range(n):
         for j in range(n):
             J[i, j] = 0.0
-    phase = int(S[S_PHASE])
-    moving_base = phase != STABLE
+    phase = int(S[kn.S_PHASE])
+    moving_base = phase != kn.STABLE
     if moving_base:
-        J[TILT, W] = 1.0
-    J[Q4, V4] = 1.0
-    J[Q5, V5] = 1.0
+        J[kn.TILT, kn.W] = 1.0
+    J[kn.Q4, kn.V4] = 1.0
+    J[kn.Q5, kn.V5] = 1.0
     # the accelerations: eq. (1) over the joints and the chamber pressures (k = 0: the base
     # point; one call site each keeps the compiled code small)
     b0 = b4 = b5 = 0.0
     for k in range(11):
         j = _MECH_COLUMNS[k - 1] if k > 0 else 0
-        if k > 0 and not moving_base and (j == TILT or j == W):
+        if k > 0 and not moving_base and (j == kn.TILT or j == kn.W):
             continue
         yj = y[j]
         d = delt[j] if k > 0 else 0.0
@@ -109,20 +88,20 @@ def hydraulic_jacobian(t: float, y: np.ndarray, P: ModelParams, S: np.ndarray,
         if k == 0:
             b0, b4, b5 = a0, a4, a5
             continue
-        J[W, j] = (a0 - b0) / d
-        J[V4, j] = (a4 - b4) / d
-        J[V5, j] = (a5 - b5) / d
+        J[kn.W, j] = (a0 - b0) / d
+        J[kn.V4, j] = (a4 - b4) / d
+        J[kn.V5, j] = (a5 - b5) / d
     # the circuits, each over the five states it reads (its joint's angle and rate, its spool,
     # its two pressures); base values from f0
     for c in range(2):
         if c == 0:
             rec = P.boom
-            iq, iv, i_s, ipi, ipo = Q4, V4, SB, PBI, PBO
-            u = command(S, S_BOOM, t)
+            iq, iv, i_s, ipi, ipo = kn.Q4, kn.V4, kn.SB, kn.PBI, kn.PBO
+            u = kn.command(S, kn.S_BOOM, t)
         else:
             rec = P.stick
-            iq, iv, i_s, ipi, ipo = Q5, V5, SS, PSI, PSO
-            u = command(S, S_STICK, t)
+            iq, iv, i_s, ipi, ipo = kn.Q5, kn.V5, kn.SS, kn.PSI, kn.PSO
+            u = kn.command(S, kn.S_STICK, t)
         q, v, s, pi, po = y[iq], y[iv], y[i_s], y[ipi], y[ipo]
         for k in range(5):
             j = iq if k == 0 else (iv if k == 1 else (i_s if k == 2 else (ipi if k == 3
