@@ -1,115 +1,99 @@
-"""How much the guard changes motions that are stable anyway (run:
-python benchmarks/bench_guard_stable.py [n_runs] [seed]).
+"""How much the guard changes the stable scenarios of the scoring corpus (run:
+python benchmarks/bench_guard_stable.py [CORPUS_DIR] [NAME_SUBSTRING ...]).
 
-Random pick-and-place lever sequences (seeded numpy default_rng): level ground, initial boom
-20..50 deg, stick -120..-60 deg, payload 0..3000 kg; three 2.5 s segments, each ramping (0.3 s)
-to a boom and a stick lever in [-0.6, 0.6]. Each sequence is played on the hybrid model with
-the commands applied every 0.05 s, first without the guard; the ones that never lift the base
-are the "stable corpus". Each of those is played again with GuardCore in the loop (the same
-snapshot_from_measurements the node uses). Printed: per run whether the guard changed any
-command, the share of ticks it limited, and how far the final pose moved; then the share of
-stable runs left unchanged (issue 12 asks >= 90 % on its scoring corpus) and the worst
-final-pose difference. Not a timing benchmark.
+The scenarios are those labelled ``class: stable`` in CORPUS_DIR/labels.json (default
+scenarios/corpus/, the simulated class, not the generator's intent). Each is played offline
+twice with :func:`loglo_ros.nodes.guard_replay.replay` (the scenario's own operator commands
+and payload events sampled every 0.05 s, the hybrid model as the plant): without the guard,
+then with GuardCore (shipped defaults) between the operator and the valves, fed the same
+snapshot_from_measurements the live node uses. Definitions (issue 12):
+
+- **changed**: at some tick a machine command differs from the operator's by more than
+  1e-3 of the lever (``guard_replay.CHANGE_TOL``);
+- **completion time**: the first time from which both joint angles stay within 0.5 deg
+  (``guard_replay.POSE_TOL``) of the unguarded run's final pose until the end of the
+  scenario; "lengthened" is guarded / unguarded completion - 1 (``inf``: the guarded run
+  never settles at the unguarded final pose).
+
+Printed: one row per scenario, then the share unchanged (issue 12 asks >= 90 %) and the
+worst lengthening (asks <= 10 %). Not a timing benchmark.
 """
 
+import json
 import math
 import sys
+from pathlib import Path
 
-import numpy as np
-
-from loglo_ros.model.hybrid import Simulator
 from loglo_ros.model.params import load_machine
-from loglo_ros.model.predict import Predictor, snapshot_from_measurements
-from loglo_ros.nodes.guard_core import GuardConfig, GuardCore, Mode
-from loglo_ros.paths import default_machine_file
+from loglo_ros.model.predict import Predictor
+from loglo_ros.model.scenario import load_scenario
+from loglo_ros.nodes.guard_core import Mode
+from loglo_ros.nodes.guard_replay import completion_time, replay
 
-DT = 0.05
-#: GuardConfig overrides (none: the shipped defaults)
-CONFIG: dict = {}
-SEGMENT = 2.5
-RAMP = 0.3
+ROOT = Path(__file__).resolve().parent.parent
 
 
-def lever(points, t):
-    """Piecewise-linear lever value at t from [(t_k, v_k)]."""
-    ts = [p[0] for p in points]
-    vs = [p[1] for p in points]
-    return float(np.interp(t, ts, vs))
+def stable_names(corpus: Path) -> list[str]:
+    """File names of the scenarios labelled stable, in order."""
+    labels = json.loads((corpus / "labels.json").read_text())["scenarios"]
+    return sorted(v["file"] for v in labels.values() if v["class"] == "stable")
 
 
-def draw(rng):
-    """One random sequence: initial state and the two lever profiles."""
-    q4 = math.radians(rng.uniform(20.0, 50.0))
-    q5 = math.radians(rng.uniform(-120.0, -60.0))
-    mass = float(rng.choice([0.0, 1000.0, 2000.0, 3000.0]))
-    boom, stick = [(0.0, 0.0)], [(0.0, 0.0)]
-    for k in range(3):
-        t0 = 0.5 + k * SEGMENT
-        b, s = rng.uniform(-0.6, 0.6, size=2)
-        boom += [(t0, boom[-1][1]), (t0 + RAMP, float(b))]
-        stick += [(t0, stick[-1][1]), (t0 + RAMP, float(s))]
-    end = 0.5 + 3 * SEGMENT
-    boom += [(end, boom[-1][1]), (end + RAMP, 0.0)]
-    stick += [(end, stick[-1][1]), (end + RAMP, 0.0)]
-    return q4, q5, mass, boom, stick, end + 1.0
-
-
-def play(machine, pred, seq, guard):
-    q4, q5, mass, boom, stick, duration = seq
-    sim = Simulator(machine, slope=0.0, boom_angle=q4, stick_angle=q5, payload_mass=mass)
-    core = GuardCore(GuardConfig(**CONFIG), pred) if guard else None
-    t, peak, changed, limited, ticks = 0.0, 0.0, False, 0, 0
-    s = sim.state
-    while t < duration - 1e-9:
-        op = (lever(boom, t), lever(stick, t))
-        cmd = op
-        if core is not None:
-            snap = snapshot_from_measurements(
-                machine, 0.0, boom_angle=s.boom_angle, stick_angle=s.stick_angle,
-                boom_rate=s.boom_rate, stick_rate=s.stick_rate, base_tilt=s.base_tilt,
-                base_tilt_rate=s.base_tilt_rate, payload_mass=mass,
-                boom_command=s.boom_command, stick_command=s.stick_command,
-                pressures=(s.boom_p_in, s.boom_p_out, s.stick_p_in, s.stick_p_out), t=t)
-            d = core.step(t, op, snap, True)
-            cmd = (d.boom, d.stick)
-            changed = changed or d.intervened
-            limited += d.mode is not Mode.PASS
-            ticks += 1
-        sim.set_command(boom=cmd[0], stick=cmd[1])
-        t += DT
-        s = sim.advance_to(t)
-        peak = max(peak, abs(s.base_tilt))
-    return peak, (s.boom_angle, s.stick_angle), changed, limited / max(ticks, 1)
+def compare(path: Path, cache: dict) -> dict:
+    """The unguarded and guarded runs of one scenario and the measures between them."""
+    sc = load_scenario(path)
+    key = (str(sc.machine_file), sc.slope)
+    if key not in cache:
+        m = load_machine(sc.machine_file)
+        cache[key] = (m, Predictor(m, slope=sc.slope))
+    m, pred = cache[key]
+    free = replay(sc, guard=False, machine=m)
+    guarded = replay(sc, guard=True, machine=m, predictor=pred)
+    pose = free.final_pose
+    c_free = completion_time(free.t, free.boom, free.stick, pose)
+    c_guard = completion_time(guarded.t, guarded.boom, guarded.stick, pose)
+    longer = (c_guard / c_free - 1.0 if c_free > 0.0 else
+              (0.0 if c_guard == 0.0 else math.inf))
+    limited = sum(d.mode is not Mode.PASS for d in guarded.decisions)
+    return {"name": sc.name, "payload": sc.payload_mass, "slope": math.degrees(sc.slope),
+            "free_peak": math.degrees(free.peak_tilt),
+            "guard_peak": math.degrees(guarded.peak_tilt),
+            "changed": guarded.changed, "changed_share": guarded.changed_ticks /
+            max(1, len(guarded.decisions)), "max_change": guarded.max_change,
+            "limited": limited, "c_free": c_free, "c_guard": c_guard, "longer": longer,
+            "pose_diff": math.degrees(max(abs(a - b) for a, b in
+                                          zip(guarded.final_pose, pose, strict=True))),
+            "reasons": sorted({d.reason.split(":")[0] for d in guarded.decisions
+                               if d.mode is not Mode.PASS})}
 
 
 def main() -> None:
-    n = int(sys.argv[1]) if len(sys.argv) > 1 else 20
-    seed = int(sys.argv[2]) if len(sys.argv) > 2 else 12
-    rng = np.random.default_rng(seed)
-    machine = load_machine(default_machine_file())
-    pred = Predictor(machine, slope=0.0)
-    print(f"{n} random sequences, seed {seed}")
-    print("| run | payload kg | peak tilt free (deg) | stable | guard changed | ticks limited"
-          " | final pose diff (deg) |")
-    print("|---|---|---|---|---|---|---|")
-    stable = unchanged = 0
-    worst = 0.0
-    for i in range(n):
-        seq = draw(rng)
-        peak, pose, _, _ = play(machine, pred, seq, guard=False)
-        if peak > 0.0:
-            print(f"| {i} | {seq[2]:g} | {math.degrees(peak):.2f} | no | - | - | - |")
-            continue
-        stable += 1
-        _, gpose, changed, share = play(machine, pred, seq, guard=True)
-        diff = math.degrees(max(abs(gpose[0] - pose[0]), abs(gpose[1] - pose[1])))
-        worst = max(worst, diff)
-        unchanged += not changed
-        print(f"| {i} | {seq[2]:g} | 0 | yes | {'yes' if changed else 'no'} | "
-              f"{100 * share:.0f} % | {diff:.2f} |", flush=True)
-    if stable:
-        print(f"stable runs {stable}/{n}; unchanged by the guard {unchanged}/{stable} "
-              f"({100 * unchanged / stable:.0f} %); worst final pose difference {worst:.2f} deg")
+    corpus = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "scenarios" / "corpus"
+    only = sys.argv[2:]
+    names = [n for n in stable_names(corpus) if not only or any(o in n for o in only)]
+    print(f"{len(names)} stable scenarios of {corpus}")
+    print("| scenario | payload kg | slope deg | peak tilt free / guard (deg) | changed | ticks "
+          "changed | max change | completion free / guard (s) | lengthened | final pose diff "
+          "(deg) |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    cache: dict = {}
+    rows = []
+    for n in names:
+        r = compare(corpus / n, cache)
+        rows.append(r)
+        print(f"| {r['name']} | {r['payload']:g} | {r['slope']:+.1f} | {r['free_peak']:.3f} / "
+              f"{r['guard_peak']:.3f} | {'yes' if r['changed'] else 'no'} | "
+              f"{100 * r['changed_share']:.0f} % | {r['max_change']:.3f} | {r['c_free']:.2f} / "
+              f"{r['c_guard']:.2f} | {100 * r['longer']:+.1f} % | {r['pose_diff']:.2f} |",
+              flush=True)
+        if r["changed"]:
+            print(f"|   ({r['name']}: {'; '.join(r['reasons'])}) |||||||||", flush=True)
+    if rows:
+        unchanged = sum(not r["changed"] for r in rows)
+        worst = max(rows, key=lambda r: r["longer"])
+        print(f"unchanged by the guard {unchanged}/{len(rows)} "
+              f"({100 * unchanged / len(rows):.0f} %, issue 12 asks >= 90 %); worst "
+              f"lengthening {100 * worst['longer']:+.1f} % ({worst['name']}, asks <= 10 %)")
 
 
 if __name__ == "__main__":
