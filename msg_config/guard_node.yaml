@@ -69,6 +69,11 @@
     override: false
     # The reduced speed of the override (fraction of the lever). Rule: in [0.01, 0.5].
     override_scale: 0.3
+    # From this load utilisation (payload / rated load, `tipover/load_utilisation`) only the
+    # motions that reduce it pass, as loader-crane limiters do (warning at 90 %; SAE J159:
+    # 92 % +/- 5 %); a utilisation older than monitor_timeout is ignored (the rule is off,
+    # not a fail-closed trigger). Rule: finite, > 0.
+    utilisation_caution: 0.9
     # `/diagnostics` period (s). Rule: finite, > 0.
     diagnostic_period: 1.0
     # `hardware_id` in `/diagnostics`. Rule: not empty.

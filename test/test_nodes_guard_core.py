@@ -158,3 +158,67 @@ def test_each_edge_is_judged_against_its_own_margins():
     assert d.mode is Mode.LIMIT and d.boom == pytest.approx(0.25) and d.scaling == 0.5
     with pytest.raises(ValueError, match="margin_slow_rear"):
         GuardConfig(margin_slow_rear=5e3, margin_stop_rear=10e3)
+
+
+# -- load utilisation (issue 13): only the motions that reduce it pass ----------------------
+def usnap(boom=0.5, stick=-1.5, payload=3000.0):
+    return SimpleNamespace(base_tilt=0.0, base_tilt_rate=0.0, boom_angle=boom,
+                           stick_angle=stick, payload_mass=payload)
+
+
+def radius_utilisation(payload, boom, stick):
+    """A hand-made chart: utilisation grows with the stick angle (reach), falls with the boom."""
+    return payload / 3000.0 * (1.0 + 0.5 * (stick + 1.5) - 0.2 * (boom - 0.5))
+
+
+def test_at_caution_only_the_motions_that_reduce_the_utilisation_pass():
+    core = GuardCore(GuardConfig(), LinearPredictor(1e6, 0.0, 0.0),
+                     utilisation_of=radius_utilisation)
+    # stick out (+) raises it, boom up (+) lowers it: the stick is stopped, the boom passes
+    d = core.step(0.0, (0.6, 0.8), usnap(), True, utilisation=0.95)
+    assert (d.mode, d.boom, d.stick, d.scaling) == (Mode.LIMIT, 0.6, 0.0, 0.0)
+    assert "stick stopped" in d.reason and d.intervened
+    # reversed: stick in (-) lowers it and passes, boom down (-) raises it and is stopped
+    d = core.step(0.1, (-0.6, -0.8), usnap(), True, utilisation=0.95)
+    assert (d.mode, d.boom, d.stick) == (Mode.LIMIT, 0.0, -0.8)
+    assert "boom stopped" in d.reason
+
+
+def test_below_caution_or_without_a_utilisation_the_rule_is_off():
+    core = GuardCore(GuardConfig(), LinearPredictor(1e6, 0.0, 0.0),
+                     utilisation_of=radius_utilisation)
+    for u in (0.89, None, math.nan):
+        d = core.step(0.0, (-0.6, 0.8), usnap(), True, utilisation=u)
+        assert (d.mode, d.boom, d.stick) == (Mode.PASS, -0.6, 0.8), u
+    # the caution level is the parameter's
+    core.config = GuardConfig(utilisation_caution=0.8)
+    d = core.step(0.1, (-0.6, 0.8), usnap(), True, utilisation=0.85)
+    assert (d.boom, d.stick) == (0.0, 0.0)
+
+
+def test_the_margin_rule_still_applies_to_what_the_utilisation_lets_through():
+    # boom up lowers the utilisation, but the predicted margin at a full boom lever is low
+    core = GuardCore(GuardConfig(), LinearPredictor(100e3, -40e3, 0.0),
+                     utilisation_of=radius_utilisation)
+    d = core.step(0.0, (1.0, 0.8), usnap(), True, utilisation=0.95)
+    assert d.mode is Mode.LIMIT and d.stick == 0.0
+    assert d.boom == pytest.approx(0.6)      # scaled by the predicted level (60e3 N m)
+
+
+def test_the_real_chart_stops_reaching_out_and_lets_the_load_come_in():
+    from loglo_ros.model.params import load_machine
+    from loglo_ros.nodes.guard_core import chart_utilisation
+    from loglo_ros.paths import default_machine_file
+
+    m = load_machine(default_machine_file())
+    of = chart_utilisation(m, 0.0)
+    q4, q5 = math.radians(20.0), math.radians(-90.0)
+    # the payload that puts this pose at 95 % of its rated load
+    payload = 0.95 / of(1.0, q4, q5)
+    assert of(payload, q4, q5) == pytest.approx(0.95, rel=1e-6)
+    core = GuardCore(GuardConfig(), LinearPredictor(1e6, 0.0, 0.0), utilisation_of=of)
+    s = usnap(q4, q5, payload)
+    d = core.step(0.0, (0.0, 0.7), s, True, utilisation=0.95)   # stick out: reach grows
+    assert (d.boom, d.stick) == (0.0, 0.0)
+    d = core.step(0.1, (0.0, -0.7), s, True, utilisation=0.95)  # stick in: it comes in
+    assert (d.mode, d.boom, d.stick) == (Mode.PASS, 0.0, -0.7)

@@ -1,5 +1,7 @@
 """guard_supervisor: guard_node's own rules (timeouts, liveness, neutral, counting), no runtime."""
 
+import math
+
 import pytest
 
 from loglo_ros.nodes.diagnostics import Level
@@ -126,7 +128,7 @@ def test_diagnostics_before_any_decision():
         ("speed_scaling", 0.0), ("boom_command", 0.0), ("stick_command", 0.0),
         ("operator_boom", 0.0), ("operator_stick", 0.0), ("advisory", False),
         ("override", False), ("monitor_state", "unknown"), ("monitor_alive", False),
-        ("payload_mass", 0.0)]
+        ("payload_mass", 0.0), ("load_utilisation", "stale")]
 
 
 @pytest.mark.parametrize("mode, level", [(Mode.PASS, Level.OK), (Mode.LIMIT, Level.WARN),
@@ -136,6 +138,7 @@ def test_diagnostics_before_any_decision():
 def test_diagnostics_values_of_the_last_decision(mode, level):
     sup = alive_supervisor(10.0)
     sup.set_operator(0, 0.9, 10.0)
+    sup.set_utilisation(0.91234, 10.0)
     d = Decision(10.0, mode, 0.3, -0.1, 0.3, -0.1, 0.5, True, "near the limit")
     if sup.record(d):
         sup.count_intervention()
@@ -148,4 +151,19 @@ def test_diagnostics_values_of_the_last_decision(mode, level):
         ("speed_scaling", 0.5), ("boom_command", 0.3), ("stick_command", -0.1),
         ("operator_boom", 0.9), ("operator_stick", 0.0), ("advisory", True),
         ("override", False), ("monitor_state", "stable"), ("monitor_alive", True),
-        ("payload_mass", 250.0)]
+        ("payload_mass", 250.0), ("load_utilisation", 0.9123)]
+
+
+def test_a_stale_utilisation_is_forgotten_but_does_not_fail_closed():
+    sup = alive_supervisor(10.0)
+    sup.set_utilisation(0.93, 10.0)
+    assert sup.utilisation_now(10.1, CFG.monitor_timeout) == 0.93
+    values = dict(sup.diagnose(10.1, CFG, core_interventions=0, counts={}, payload=0.0)[2])
+    assert values["load_utilisation"] == 0.93
+    # silent for longer than monitor_timeout: not known any more, the monitor still alive
+    sup.heartbeat(11.0)
+    assert sup.utilisation_now(11.0, CFG.monitor_timeout) is None
+    assert sup.monitor_alive(11.0, CFG.monitor_timeout)
+    assert sup.watchdog(11.0, CFG, 0.5) is None
+    sup.set_utilisation(math.nan, 11.0)
+    assert sup.utilisation_now(11.0, CFG.monitor_timeout) is None

@@ -16,9 +16,19 @@ the slow-down margin, 0 at the stop margin; the smaller of the two edges counts;
 tip is predicted): a candidate is acceptable at level >= 0. Motions are classified per circuit
 by the prediction with that circuit's command alone against neutral.
 
+Load utilisation (issue 13): at or above ``utilisation_caution`` (the monitor's
+``tipover/load_utilisation``, payload over the rated load of the chart at the present load
+point) the guard lets through only the motions that reduce it, as the rated-capacity limiters
+of loader cranes do: each moving circuit is judged by the sign of the utilisation's change
+when its joint moves by ``UTILISATION_STEP`` in the commanded direction (a positive command
+raises its joint's angle), evaluated by the core's ``utilisation_of(payload, boom, stick)``
+(the capacity chart's :func:`~loglo_ros.capacity.utilisation.load_utilisation`); a circuit
+whose motion raises it is stopped. No utilisation known (topic never heard, or stale): the
+rule is off (the margin rule still holds; a stale monitor fails closed through its own state).
+
 Everything here is a function of its inputs (no clock, no ROS): :meth:`GuardCore.step` takes
-the time, the operator's commands, the machine snapshot and whether the monitor is alive,
-and returns a :class:`Decision`. Units SI, angles rad, commands in [-1, 1].
+the time, the operator's commands, the machine snapshot, whether the monitor is alive and the
+load utilisation, and returns a :class:`Decision`. Units SI, angles rad, commands in [-1, 1].
 """
 
 from __future__ import annotations
@@ -28,7 +38,14 @@ from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any, Protocol
 
-__all__ = ["Decision", "GuardConfig", "GuardCore", "Mode", "PredictorLike"]
+__all__ = ["Decision", "GuardConfig", "GuardCore", "Mode", "PredictorLike", "UTILISATION_STEP",
+           "UtilisationOf", "chart_utilisation"]
+
+#: Joint step (rad) over which the guard judges whether a motion raises the load utilisation:
+#: 1 deg moves the load point of the cat215b by 0.05-0.12 m, about one cell of the live chart
+#: (0.1 m, capacity/utilisation.py), so the sign is that of the chart's slope, not of its
+#: interpolation noise.
+UTILISATION_STEP = math.radians(1.0)
 
 
 class Mode(Enum):
@@ -62,7 +79,9 @@ class GuardConfig:
     both for that long; ``monitor_timeout`` s: silence of the monitor that counts as stale;
     ``advisory``: compute and publish, change nothing; ``override``: the limiter is bypassed
     but every command is scaled by ``override_scale`` (crane standards allow an override only
-    at reduced speed, logged).
+    at reduced speed, logged); ``utilisation_caution``: load utilisation (payload / rated
+    load) from which only the motions that reduce it pass (0.9, as loader-crane limiters
+    warn at 90 %, SAE J159 at 92 % +/- 5 %).
     """
 
     horizon: float = 2.0
@@ -79,6 +98,7 @@ class GuardConfig:
     advisory: bool = False
     override: bool = False
     override_scale: float = 0.3
+    utilisation_caution: float = 0.9
 
     def __post_init__(self) -> None:
         for name in ("horizon", "tip_tilt", "tolerated_tilt", "rest_tilt", "rest_rate", "rest_time",
@@ -104,6 +124,11 @@ class GuardConfig:
         if isinstance(s, bool) or not isinstance(s, (int, float)) or not 0.0 < s <= 0.5:
             raise ValueError(f"guard parameter override_scale: must be in (0, 0.5] (reduced "
                              f"speed), got {s!r}")
+        u = self.utilisation_caution
+        if isinstance(u, bool) or not isinstance(u, (int, float)) or not (
+                math.isfinite(u) and u > 0.0):
+            raise ValueError(f"guard parameter utilisation_caution: must be a finite fraction "
+                             f"> 0 of the rated load, got {u!r}")
         for name in ("advisory", "override"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"guard parameter {name}: must be a bool, got "
@@ -116,6 +141,30 @@ class PredictorLike(Protocol):
     def predict(self, snap: Any, commands: tuple[float, float], horizon: float) -> Any:
         """A Prediction (time_to_tip, edge, peak_tilt, overturn, min margins, events)."""
         ...
+
+
+class UtilisationOf(Protocol):
+    """Load utilisation (payload / rated load) of ``payload`` kg, arm at (boom, stick) rad."""
+
+    def __call__(self, payload: float, boom_angle: float, stick_angle: float) -> float:
+        """The utilisation (a fraction of the rated load)."""
+        ...
+
+
+def chart_utilisation(machine: Any, slope: float) -> UtilisationOf:
+    """The capacity chart's utilisation of ``machine`` on ``slope`` (rad), chart built now.
+
+    The chart is computed on the first call (about 0.3 s) and cached; each call after that
+    costs about 20 us (capacity/utilisation.py).
+    """
+    from ..capacity.utilisation import load_utilisation
+
+    def of(payload: float, boom_angle: float, stick_angle: float) -> float:
+        return load_utilisation(machine, payload, boom_angle, stick_angle, slope=slope).value
+
+    (lo4, hi4), (lo5, hi5) = machine.limits.boom_angle, machine.limits.stick_angle
+    of(0.0, 0.5 * (lo4 + hi4), 0.5 * (lo5 + hi5))  # build the chart now, not mid-motion
+    return of
 
 
 @dataclass(frozen=True)
@@ -183,23 +232,28 @@ class GuardCore:
 
     config: GuardConfig
     predictor: PredictorLike
+    utilisation_of: UtilisationOf | None = None
     interventions: int = 0
     counts: dict[str, int] = field(default_factory=lambda: {m.value: 0 for m in Mode})
     mode: Mode = Mode.FAIL_CLOSED
     _rest_since: float | None = None
     _recovery: tuple[float, float] = (0.0, 0.0)
     _last_intervened: bool = False
+    _utilisation: float | None = None
 
     def step(self, t: float, operator: tuple[float, float], snap: Any | None,
-             monitor_alive: bool) -> Decision:
+             monitor_alive: bool, utilisation: float | None = None) -> Decision:
         """Decide the machine commands at time ``t`` (s) for the operator's ``(boom, stick)``.
 
         ``snap``: the machine's :class:`~loglo_ros.model.predict.Snapshot` (None before the
         first state); ``monitor_alive``: the monitor has published within
-        ``monitor_timeout`` and does not itself report stale inputs.
+        ``monitor_timeout`` and does not itself report stale inputs; ``utilisation``: the
+        monitor's load utilisation (None or NaN: not known, the utilisation rule is off).
         """
         ub, us = _clamp(operator[0]), _clamp(operator[1])
         cfg = self.config
+        self._utilisation = (float(utilisation) if utilisation is not None
+                             and math.isfinite(utilisation) else None)
         mode, (ab, as_), scaling, reason, margin = self._advise(t, ub, us, snap, monitor_alive)
         intervened = (ab, as_) != (ub, us)
         if intervened and not self._last_intervened:
@@ -231,7 +285,7 @@ class GuardCore:
                     self._rest_since = t
                 if t - self._rest_since >= cfg.rest_time:
                     self._rest_since = None
-                    return self._limit(ub, us, snap, "base at rest: handed back; ")
+                    return self._limit_all(ub, us, snap, "base at rest: handed back; ")
             else:
                 self._rest_since = None
             return (Mode.RECOVER, self._recovery, 0.0,
@@ -245,7 +299,44 @@ class GuardCore:
             return (Mode.RECOVER, best, 0.0,
                     f"tip started (tilt {math.degrees(tilt):+.2f} deg): recovery boom "
                     f"{best[0]:+.2f} stick {best[1]:+.2f}", math.nan)
-        return self._limit(ub, us, snap, "")
+        return self._limit_all(ub, us, snap, "")
+
+    def _limit_all(self, ub: float, us: float, snap: Any, prefix: str
+                   ) -> tuple[Mode, tuple[float, float], float, str, float]:
+        """The utilisation rule, then the margin rule on what it lets through."""
+        stopped = self._raises_utilisation(ub, us, snap)
+        if not any(stopped):
+            return self._limit(ub, us, snap, prefix)
+        names = " and ".join(n for n, st in zip(("boom", "stick"), stopped, strict=True)
+                             if st)
+        u = self._utilisation
+        note = (f"load utilisation {u:.2f} >= {self.config.utilisation_caution:.2f}: {names} "
+                f"stopped (raises it); ")
+        fb, fs = (0.0 if stopped[0] else ub), (0.0 if stopped[1] else us)
+        _, cmd, _, reason, level = self._limit(fb, fs, snap, prefix + note)
+        return Mode.LIMIT, cmd, 0.0, reason, level
+
+    def _raises_utilisation(self, ub: float, us: float, snap: Any) -> tuple[bool, bool]:
+        """Per circuit: it moves and its motion raises the load utilisation (module docstring).
+
+        Only at or above ``utilisation_caution``; (False, False) without a utilisation or a
+        ``utilisation_of``.
+        """
+        u, f = self._utilisation, self.utilisation_of
+        if u is None or f is None or u < self.config.utilisation_caution:
+            return False, False
+        q4, q5, m = snap.boom_angle, snap.stick_angle, snap.payload_mass
+        here = f(m, q4, q5)
+        h = UTILISATION_STEP
+        out = []
+        for i, cmd in enumerate((ub, us)):
+            if cmd == 0.0:
+                out.append(False)
+                continue
+            d = math.copysign(h, cmd)
+            there = f(m, q4 + d, q5) if i == 0 else f(m, q4, q5 + d)
+            out.append(not there < here)
+        return out[0], out[1]
 
     def _recovery_cost(self, snap: Any, cmd: tuple[float, float]) -> float:
         p = self.predictor.predict(snap, commands=cmd, horizon=self.config.horizon)

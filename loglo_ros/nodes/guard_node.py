@@ -49,6 +49,9 @@ sensor_msgs = ros.sensor_msgs
 diagnostic_msgs = ros.diagnostic_msgs
 
 NODE_NAME = "guard_node"
+#: The monitor's load utilisation (std_msgs/Float64, payload / rated load; issue 13);
+#: subscribed best effort, which matches a reliable or a best-effort publisher.
+LOAD_UTILISATION = getattr(tp, "LOAD_UTILISATION", "tipover/load_utilisation")
 
 
 def guard_config(v: Values) -> GuardConfig:
@@ -111,6 +114,8 @@ class GuardNode(ros.Node):
                                  qos(ros, tp.FRONT_MARGIN))
         self.create_subscription(std_msgs.msg.String, tp.STATE, self._on_monitor_state,
                                  qos(ros, tp.STATE))
+        self.create_subscription(f64, LOAD_UTILISATION, self._on_utilisation,
+                                 tp.qos(ros, tp.QosKind.SENSOR))
         self.updater = Updater(self.get_name(), self._publish_diagnostics,
                                period=v.diagnostic_period, hardware_id=v.hardware_id)
         self.updater.add("guard", self._diagnose)
@@ -185,6 +190,11 @@ class GuardNode(ros.Node):
     def _on_margin(self, msg: Any) -> None:
         self.sup.heartbeat(time.monotonic())
 
+    def _on_utilisation(self, msg: Any) -> None:
+        v = float(msg.data)
+        if math.isfinite(v) and v >= 0.0:
+            self.sup.set_utilisation(v, time.monotonic())
+
     def _on_monitor_state(self, msg: Any) -> None:
         if self.sup.set_monitor_state(str(msg.data)):
             self._on_watchdog()
@@ -222,8 +232,9 @@ class GuardNode(ros.Node):
         alive = self.monitor_alive(now)
         snap = self._snapshot() if alive else None
         op = self.sup.operator_now(now, self.params.operator_timeout)
+        util = self.sup.utilisation_now(now, self.core.config.monitor_timeout)
         try:
-            d = self.core.step(now, op, snap, alive)
+            d = self.core.step(now, op, snap, alive, util)
         except ValueError as exc:  # a prediction refused the state: fail closed
             self.get_logger().warn(f"prediction failed ({exc}): commands neutral")
             d = self.core.step(now, op, None, False)

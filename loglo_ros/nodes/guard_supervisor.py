@@ -36,6 +36,8 @@ class GuardSupervisor:
         self.op_time: float | None = None
         self.monitor_time: float | None = None
         self.monitor_state = ""
+        self.utilisation: float | None = None
+        self.utilisation_time: float | None = None
         self.last: Any = None
         self.interventions = 0
         self.reason = ""
@@ -49,6 +51,24 @@ class GuardSupervisor:
     def heartbeat(self, now: float) -> None:
         """The monitor published its margin at ``now``."""
         self.monitor_time = now
+
+    def set_utilisation(self, value: float, now: float) -> None:
+        """The monitor's load utilisation (payload / rated load) at ``now``; NaN forgets it."""
+        if value == value:
+            self.utilisation, self.utilisation_time = float(value), now
+        else:
+            self.utilisation, self.utilisation_time = None, None
+
+    def utilisation_now(self, now: float, timeout: float) -> float | None:
+        """The load utilisation, None when none came within ``timeout`` s.
+
+        A stale utilisation turns the core's utilisation rule off; it is not a fail-closed
+        trigger on its own (the monitor's margin and state are).
+        """
+        t = self.utilisation_time
+        if t is None or now - t > timeout:
+            return None
+        return self.utilisation
 
     def set_monitor_state(self, state: str) -> bool:
         """The monitor's state; True when it is "stale" (the watchdog should run now)."""
@@ -136,4 +156,6 @@ class GuardSupervisor:
             ("monitor_state", self.monitor_state or "unknown"),
             ("monitor_alive", self.monitor_alive(now, cfg.monitor_timeout))]
         values.append(("payload_mass", payload))
+        u = self.utilisation_now(now, cfg.monitor_timeout)
+        values.append(("load_utilisation", "stale" if u is None else round(u, 4)))
         return LEVEL[mode], f"{mode.value}: {self.reason or 'starting'}", values

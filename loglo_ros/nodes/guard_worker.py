@@ -15,15 +15,17 @@ import multiprocessing as mp
 import threading
 from typing import Any
 
-from .guard_core import Decision, GuardConfig, GuardCore, Mode
+from .guard_core import Decision, GuardConfig, GuardCore, Mode, chart_utilisation
 
 
 def _serve(conn: Any, machine_file: str, slope: float, config: GuardConfig) -> None:
-    """Child process: build the predictor, then answer requests until "stop" or EOF."""
+    """Child process: build the predictor and the chart, then answer until "stop" or EOF."""
     from ..model.params import load_machine
     from ..model.predict import Predictor
 
-    core = GuardCore(config, Predictor(load_machine(machine_file), slope=slope))
+    machine = load_machine(machine_file)
+    core = GuardCore(config, Predictor(machine, slope=slope),
+                     utilisation_of=chart_utilisation(machine, slope))
     conn.send(("ready",))
     while True:
         try:
@@ -35,9 +37,9 @@ def _serve(conn: Any, machine_file: str, slope: float, config: GuardConfig) -> N
         if msg[0] == "config":
             core.config = msg[1]
             continue
-        _, t, op, snap, alive = msg
+        _, t, op, snap, alive, util = msg
         try:
-            d = core.step(t, op, snap, alive)
+            d = core.step(t, op, snap, alive, util)
             conn.send(("ok", d, core.interventions, dict(core.counts)))
         except ValueError as exc:
             conn.send(("error", str(exc)))
@@ -66,7 +68,7 @@ class RemoteCore:
             self._conn.send(("config", config))
 
     def step(self, t: float, operator: tuple[float, float], snap: Any | None,
-             alive: bool) -> Decision:
+             alive: bool, utilisation: float | None = None) -> Decision:
         """:meth:`GuardCore.step` in the child; a ValueError there is raised here."""
         with self._lock:
             if not self._ready:
@@ -74,7 +76,7 @@ class RemoteCore:
                 if reply[0] != "ready":
                     raise RuntimeError(f"guard core process: unexpected {reply!r}")
                 self._ready = True
-            self._conn.send(("step", t, operator, snap, alive))
+            self._conn.send(("step", t, operator, snap, alive, utilisation))
             reply = self._conn.recv()
         if reply[0] == "error":
             raise ValueError(reply[1])

@@ -363,6 +363,12 @@ GUARD_NODE = Schema("guard_node", (
           "standards allow an override only at reduced speed, logged)."),
     Param("override_scale", 0.3, "the reduced speed of the override (fraction of the lever)",
           within(0.01, 0.5)),
+    Param("utilisation_caution", 0.9, "from this `tipover/load_utilisation` only the motions "
+          "that reduce it pass", POSITIVE,
+          note="From this load utilisation (payload / rated load, `tipover/load_utilisation`) "
+          "only the motions that reduce it pass, as loader-crane limiters do (warning at "
+          "90 %; SAE J159: 92 % +/- 5 %); a utilisation older than monitor_timeout is "
+          "ignored (the rule is off, not a fail-closed trigger)."),
     Param("diagnostic_period", 1.0, "`/diagnostics` period (s)", POSITIVE),
     Param("hardware_id", "cat215b", "`hardware_id` in `/diagnostics`", NON_EMPTY),
 ))
