@@ -1,62 +1,32 @@
-"""The guard core in the loop with the hybrid model: the paper's cases with the same operator.
+"""The guard core in the loop with the hybrid model: the paper's cases and the scoring corpus.
 
-The operator is the scenario's own command schedules and triggers (PlayerCore, as the live
-scenario_player plays them) sampled every 0.05 s; the guard sees the machine through
-``snapshot_from_measurements`` (joint states, tilt and the four chamber pressures, as the
-simulator publishes them) and its commands go to the simulator. No ROS: the live version is
-test_integration_guard.py.
+The loop is :func:`loglo_ros.nodes.guard_replay.replay`: the scenario's own command schedules,
+triggers and payload events (PlayerCore, as the live scenario_player plays them) sampled
+every 0.05 s; the guard sees the machine through ``snapshot_from_measurements`` (joint
+states, tilt and the four chamber pressures, as the simulator publishes them) and the load
+utilisation of the capacity chart (as the monitor publishes it); its commands go to the
+simulator. No ROS: the live versions are test_integration_guard*.py.
 """
 
+import json
 import math
+from pathlib import Path
 
 import pytest
 
-from loglo_ros.model.hybrid import Simulator
-from loglo_ros.model.params import load_machine
-from loglo_ros.model.predict import Predictor, snapshot_from_measurements
 from loglo_ros.model.scenario import load_scenario
-from loglo_ros.nodes.guard_core import GuardConfig, GuardCore, Mode
-from loglo_ros.nodes.player_core import PlayerCore
+from loglo_ros.nodes.guard_core import Mode
+from loglo_ros.nodes.guard_replay import completion_time, replay
 from loglo_ros.paths import scenario_file
 
-DT = 0.05
-SIGNALS = ("base_tilt", "boom_angle", "stick_angle", "base_tilt_rate", "boom_rate",
-           "stick_rate", "moment_front", "moment_rear")
+CORPUS = Path(__file__).resolve().parent.parent / "scenarios" / "corpus"
 
 
 def closed_loop(name, *, guard=True, engage_tilt=None):
     """Run scenario ``name``; returns (peak |tilt| rad, final state, decisions)."""
-    sc = load_scenario(scenario_file(name))
-    m = load_machine(sc.machine_file)
-    sim = Simulator(m, slope=sc.slope, boom_angle=sc.boom_angle, stick_angle=sc.stick_angle,
-                    payload_mass=sc.payload_mass, hydraulics=True)
-    player = PlayerCore(sc)
-    core = GuardCore(GuardConfig(), Predictor(m, slope=sc.slope))
-    payload, t, peak, decisions, on = sc.payload_mass, 0.0, 0.0, [], engage_tilt is None
-    s = sim.state
-    while t < sc.duration - 1e-9:
-        step = player.step(t, {k: getattr(s, k) for k in SIGNALS})
-        if step.payload_mass is not None:
-            payload = step.payload_mass
-            sim.set_payload(payload)
-        op = (step.commands["boom"], step.commands["stick"])
-        on = on or abs(s.base_tilt) > (engage_tilt or 0.0)
-        cmd = op
-        if guard and on:
-            snap = snapshot_from_measurements(
-                m, sc.slope, boom_angle=s.boom_angle, stick_angle=s.stick_angle,
-                boom_rate=s.boom_rate, stick_rate=s.stick_rate, base_tilt=s.base_tilt,
-                base_tilt_rate=s.base_tilt_rate, payload_mass=payload,
-                boom_command=s.boom_command, stick_command=s.stick_command,
-                pressures=(s.boom_p_in, s.boom_p_out, s.stick_p_in, s.stick_p_out), t=t)
-            d = core.step(t, op, snap, True)
-            decisions.append(d)
-            cmd = (d.boom, d.stick)
-        sim.set_command(boom=cmd[0], stick=cmd[1])
-        t += DT
-        s = sim.advance_to(t)
-        peak = max(peak, abs(s.base_tilt))
-    return peak, s, decisions
+    engage = None if engage_tilt is None else (lambda s: abs(s.base_tilt) > engage_tilt)
+    r = replay(load_scenario(scenario_file(name)), guard=guard, engage=engage)
+    return r.peak_tilt, r.final, r.decisions
 
 
 @pytest.mark.parametrize("name", ["paper_case1_horizontal", "paper_case2_slope"])
@@ -90,3 +60,55 @@ def test_a_tip_already_under_way_is_recovered_and_handed_back():
     assert "handed back" in decisions[first_back].reason
     assert peak < 0.6 * free                  # the unguarded case goes on to about 7 deg
     assert final.phase.value == "stable"
+
+
+def test_completion_time_is_when_both_joints_settle_at_the_pose_for_good():
+    t = [0.0, 1.0, 2.0, 3.0, 4.0]
+    boom = [0.0, 0.5, 1.0, 1.0, 1.0]
+    stick = [0.0, 0.0, 0.0, 0.2, 0.0]       # the stick leaves the pose again at t = 3
+    assert completion_time(t, boom, stick, (1.0, 0.0), tol=0.01) == 4.0
+    assert completion_time(t, boom, stick, (1.0, 0.0), tol=0.3) == 2.0
+    assert completion_time(t, boom, stick, (2.0, 0.0), tol=0.01) == math.inf
+
+
+def stable_corpus():
+    labels = json.loads((CORPUS / "labels.json").read_text())["scenarios"]
+    return sorted(v["file"] for v in labels.values() if v["class"] == "stable")
+
+
+def measure(file):
+    """One stable corpus scenario unguarded and guarded: (guarded Replay, completion free,
+    completion guarded), as benchmarks/bench_guard_stable.py measures them."""
+    sc = load_scenario(CORPUS / file)
+    free = replay(sc, guard=False)
+    guarded = replay(sc)
+    assert free.peak_tilt == 0.0, f"{file} is labelled stable but tips unguarded"
+    pose = free.final_pose
+    return (guarded, completion_time(free.t, free.boom, free.stick, pose),
+            completion_time(guarded.t, guarded.boom, guarded.stick, pose))
+
+
+# the heaviest stable pick and the heaviest slow motion of the shipped corpus (seed 2026)
+@pytest.mark.parametrize("file", ["corpus_2026_014_stable_pick.yaml",
+                                  "corpus_2026_020_stable_slow.yaml"])
+def test_the_guard_leaves_heavy_stable_corpus_scenarios_unchanged(file):
+    assert file in stable_corpus()
+    guarded, c_free, c_guard = measure(file)
+    assert guarded.decisions and all(d.mode is Mode.PASS for d in guarded.decisions)
+    assert not guarded.changed and guarded.max_change == 0.0
+    assert 0.0 < c_guard <= 1.10 * c_free
+
+
+@pytest.mark.soak
+def test_the_guard_changes_at_most_a_tenth_of_the_stable_corpus():
+    files = stable_corpus()
+    assert len(files) >= 20
+    changed, longer = [], []
+    for f in files:
+        guarded, c_free, c_guard = measure(f)
+        if guarded.changed:
+            changed.append((f, guarded.changed_ticks, round(guarded.max_change, 3)))
+        if not c_guard <= 1.10 * c_free + 1e-9:
+            longer.append((f, c_free, c_guard))
+    assert len(changed) <= 0.10 * len(files), changed
+    assert not longer, longer
