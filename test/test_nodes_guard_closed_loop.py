@@ -112,3 +112,21 @@ def test_the_guard_changes_at_most_a_tenth_of_the_stable_corpus():
             longer.append((f, c_free, c_guard))
     assert len(changed) <= 0.10 * len(files), changed
     assert not longer, longer
+
+
+def test_a_tip_that_starts_with_the_monitor_stale_is_recovered_not_left_in_neutral():
+    """The live case-2 excursion (17.2 deg once under heavy load): a tip under way while the
+    monitor is stale or the decisions late. The guard used to fail closed then, and neutral
+    from a 0.1 deg onset lets case 2 run on to 18.3 deg (measured with this loop before the
+    fix); it now goes on recovering from its own machine state."""
+    sc = load_scenario(scenario_file("paper_case2_slope"))
+    onset = lambda s: abs(s.base_tilt) > math.radians(0.1)  # noqa: E731
+    r = replay(sc, engage=onset, alive=lambda s: False)       # the monitor never comes back
+    assert math.degrees(r.peak_tilt) < 5.0
+    modes = [d.mode for d in r.decisions]
+    assert modes[0] is Mode.RECOVER and r.decisions[0].reason.startswith("monitor stale")
+    # at rest, with the monitor still stale, the guard hands back to neutral, not to the lever
+    last_recover = max(i for i, m in enumerate(modes) if m is Mode.RECOVER)
+    assert last_recover + 1 < len(modes)
+    assert all(m is Mode.FAIL_CLOSED for m in modes[last_recover + 1:])
+    assert r.final.phase.value == "stable"

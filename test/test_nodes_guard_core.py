@@ -131,6 +131,44 @@ def test_a_started_tip_drives_the_recovery_the_prediction_prefers_then_hands_bac
     assert core.counts["recover"] == 1 and core.interventions == 1
 
 
+def test_a_tip_under_way_is_recovered_with_the_monitor_stale_then_neutral_at_rest():
+    peaks = {c: 0.1 for c in RECOVERY_FRONT}
+    peaks[(0.0, -1.0)] = 0.03
+    core = GuardCore(GuardConfig(rest_time=0.5), LinearPredictor(1e6, 0.0, 0.0, peaks))
+    # the monitor is stale but the guard's own machine state shows a tip: recover
+    d = core.step(0.0, (1.0, 0.0), snap(tilt=math.radians(1.0), rate=0.1), False)
+    assert (d.mode, d.boom, d.stick) == (Mode.RECOVER, 0.0, -1.0)
+    assert d.reason.startswith("monitor stale, tip started")
+    d = core.step(0.1, (1.0, 0.0), snap(tilt=0.01, rate=-0.1), False)
+    assert (d.mode, d.boom, d.stick) == (Mode.RECOVER, 0.0, -1.0)
+    assert core.step(0.2, (1.0, 0.0), snap(), False).mode is Mode.RECOVER
+    # at rest with the monitor still stale: neutral, never the operator's lever
+    d = core.step(0.75, (1.0, 0.0), snap(), False)
+    assert (d.mode, d.boom, d.stick) == (Mode.FAIL_CLOSED, 0.0, 0.0)
+    assert core.step(0.8, (1.0, 0.0), snap(), False).mode is Mode.FAIL_CLOSED
+    # no tip, the monitor stale: neutral as before; with the override too
+    core = GuardCore(GuardConfig(override=True), LinearPredictor(1e6, 0.0, 0.0, peaks))
+    d = core.step(0.0, (1.0, 0.0), snap(tilt=math.radians(1.0)), False)
+    assert d.mode is Mode.FAIL_CLOSED
+
+
+def test_a_recovery_whose_prediction_freezes_in_both_lift_is_not_chosen():
+    class Freezing(LinearPredictor):
+        def predict(self, snap, commands, horizon):
+            p = super().predict(snap, commands, horizon)
+            p.horizon = horizon
+            # the least peak, but the model froze (both edges lifted) half way
+            p.simulated = horizon / 2 if tuple(commands) == (-1.0, -1.0) else horizon
+            return p
+
+    peaks = {c: 0.1 for c in RECOVERY_FRONT}
+    peaks[(-1.0, -1.0)] = 0.001
+    peaks[(-0.45, -1.0)] = 0.05
+    core = GuardCore(GuardConfig(), Freezing(1e6, 0.0, 0.0, peaks))
+    d = core.step(0.0, (1.0, 0.0), snap(tilt=math.radians(1.0), rate=0.1), True)
+    assert (d.mode, d.boom, d.stick) == (Mode.RECOVER, -0.45, -1.0)
+
+
 def test_rear_tip_recovery_moves_the_load_out_and_down():
     core = GuardCore(GuardConfig(), LinearPredictor(1e6, 0.0, 0.0))
     d = core.step(0.0, (1.0, -1.0), snap(tilt=-math.radians(0.5)), True)

@@ -167,3 +167,27 @@ def test_a_stale_utilisation_is_forgotten_but_does_not_fail_closed():
     assert sup.watchdog(11.0, CFG, 0.5) is None
     sup.set_utilisation(math.nan, 11.0)
     assert sup.utilisation_now(11.0, CFG.monitor_timeout) is None
+
+
+def test_a_recovery_is_published_late_or_with_the_monitor_dead_until_its_horizon():
+    sup = alive_supervisor(10.0)
+    rec = decision(10.0, Mode.RECOVER, True, boom=-0.45, stick=-1.0, reason="recovering")
+    # late (older than three periods) and the monitor silent: still the recovery
+    assert sup.to_publish(rec, 10.5, CFG, OP_TIMEOUT) is rec
+    sup.record(rec)
+    assert sup.watchdog(10.5, CFG, OP_TIMEOUT) is None
+    # beyond the horizon it was chosen over: neutral
+    d = sup.to_publish(rec, 10.0 + CFG.horizon + 0.01, CFG, OP_TIMEOUT)
+    assert (d.mode, d.boom, d.stick) == (Mode.FAIL_CLOSED, 0.0, 0.0)
+    assert sup.watchdog(10.0 + CFG.horizon + 0.01, CFG, OP_TIMEOUT) is not None
+    # any other late decision is neutral at once
+    late = decision(10.0, Mode.PASS, boom=1.0, stick=0.0)
+    d = sup.to_publish(late, 10.0 + 3.0 / RATE + 0.01, CFG, OP_TIMEOUT)
+    assert (d.mode, d.boom) == (Mode.FAIL_CLOSED, 0.0)
+
+
+def test_the_machine_state_is_fresh_only_within_the_timeout():
+    sup = GuardSupervisor(RATE)
+    assert not sup.machine_state_fresh(0.0, 0.2)
+    sup.machine_state_heard(1.0)
+    assert sup.machine_state_fresh(1.2, 0.2) and not sup.machine_state_fresh(1.21, 0.2)

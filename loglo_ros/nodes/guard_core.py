@@ -6,7 +6,8 @@ through only the motions that increase the stability margin and slows or stops t
 when a tip has started it drives the recovery the paper describes (section 5: "the
 end-effector retracts back to regain the stability": curl the stick in, let the boom down)
 until the base is at rest, then hands the machine back. Without a live monitor it fails
-closed (neutral commands).
+closed (neutral commands), except in a tip under way, which it goes on recovering (neutral
+in the middle of a tip lets it run on: paper case 2, 18 deg).
 
 What is safe is decided by look-ahead: :class:`~loglo_ros.model.predict.Predictor` integrates
 the hybrid model from the present state over ``horizon`` seconds with a candidate pair of
@@ -269,10 +270,17 @@ class GuardCore:
     def _advise(self, t: float, ub: float, us: float, snap: Any | None, alive: bool
                 ) -> tuple[Mode, tuple[float, float], float, str, float]:
         cfg = self.config
-        if snap is None or not alive:
+        # A tip under way (the guard's own machine state says so) is recovered even with the
+        # monitor stale: neutral in the middle of a tip is not the safe state (paper case 2,
+        # neutral from a 0.1 deg onset: 18.3 deg; the recovery: 0.13 deg; the monitor is
+        # most likely to fall behind exactly then, its look-ahead being busiest in a tip).
+        tipping = snap is not None and (self.mode is Mode.RECOVER
+                                        or abs(snap.base_tilt) > cfg.tip_tilt)
+        if snap is None or not (alive or tipping and not cfg.override):
             self._rest_since = None
             what = "no machine state yet" if snap is None else "monitor stale"
             return Mode.FAIL_CLOSED, (0.0, 0.0), 0.0, f"{what}: commands neutral", math.nan
+        stale = "" if alive else "monitor stale, "
         if cfg.override:
             k = cfg.override_scale
             return (Mode.OVERRIDE, (ub * k, us * k), k,
@@ -285,11 +293,14 @@ class GuardCore:
                     self._rest_since = t
                 if t - self._rest_since >= cfg.rest_time:
                     self._rest_since = None
+                    if not alive:
+                        return (Mode.FAIL_CLOSED, (0.0, 0.0), 0.0, "base at rest, monitor "
+                                "stale: commands neutral", math.nan)
                     return self._limit_all(ub, us, snap, "base at rest: handed back; ")
             else:
                 self._rest_since = None
             return (Mode.RECOVER, self._recovery, 0.0,
-                    f"recovering (tilt {math.degrees(tilt):+.2f} deg): boom "
+                    f"{stale}recovering (tilt {math.degrees(tilt):+.2f} deg): boom "
                     f"{self._recovery[0]:+.2f} stick {self._recovery[1]:+.2f}", math.nan)
         if abs(tilt) > cfg.tip_tilt:
             cands = RECOVERY_FRONT if tilt > 0.0 else RECOVERY_REAR
@@ -297,7 +308,7 @@ class GuardCore:
             self._recovery = best
             self._rest_since = None
             return (Mode.RECOVER, best, 0.0,
-                    f"tip started (tilt {math.degrees(tilt):+.2f} deg): recovery boom "
+                    f"{stale}tip started (tilt {math.degrees(tilt):+.2f} deg): recovery boom "
                     f"{best[0]:+.2f} stick {best[1]:+.2f}", math.nan)
         return self._limit_all(ub, us, snap, "")
 
@@ -339,8 +350,17 @@ class GuardCore:
         return out[0], out[1]
 
     def _recovery_cost(self, snap: Any, cmd: tuple[float, float]) -> float:
+        """Predicted |peak tilt| (rad), + 1e3 for an overturn or a prediction that froze.
+
+        A prediction freezes (``simulated`` < ``horizon``) when both edges lift (the base
+        thrown off the ground, where the model stops): measured on paper case 2, the full
+        boom-down-and-stick-in recovery from a 0.1 deg onset had the least peak tilt and
+        left the machine frozen in both-lift.
+        """
         p = self.predictor.predict(snap, commands=cmd, horizon=self.config.horizon)
-        return (1e3 if p.overturn else 0.0) + abs(p.peak_tilt)
+        h = getattr(p, "horizon", self.config.horizon)
+        frozen = getattr(p, "simulated", h) < h - 1e-9
+        return (1e3 if p.overturn or frozen else 0.0) + abs(p.peak_tilt)
 
     def _predict_level(self, snap: Any, cmd: tuple[float, float]) -> float:
         p = self.predictor.predict(snap, commands=cmd, horizon=self.config.horizon)

@@ -176,6 +176,7 @@ class GuardNode(ros.Node):
         values = [pos[i] for i in idx] + [vel[i] for i in idx]
         if all(math.isfinite(v) for v in values):
             self._js = values
+            self.sup.machine_state_heard(time.monotonic())
 
     def _on_pressures(self, msg: Any) -> None:
         data = [float(x) for x in msg.data]
@@ -230,7 +231,10 @@ class GuardNode(ros.Node):
         """
         now = time.monotonic()
         alive = self.monitor_alive(now)
-        snap = self._snapshot() if alive else None
+        # with the monitor stale the core still needs the machine state: a tip under way is
+        # recovered (guard_core); a joint state older than monitor_timeout is not used
+        fresh = self.sup.machine_state_fresh(now, self.core.config.monitor_timeout)
+        snap = self._snapshot() if fresh else None
         op = self.sup.operator_now(now, self.params.operator_timeout)
         util = self.sup.utilisation_now(now, self.core.config.monitor_timeout)
         try:

@@ -92,13 +92,21 @@ def completion_time(t: Sequence[float], boom: Sequence[float], stick: Sequence[f
 
 def replay(sc: Scenario, *, guard: bool = True, config: GuardConfig | None = None,
            dt: float = 0.05, machine: Any | None = None, predictor: Any | None = None,
-           engage: Callable[[Any], bool] | None = None, utilisation: bool = True) -> Replay:
+           engage: Callable[[Any], bool] | None = None, utilisation: bool = True,
+           latency: float = 0.0, fresh_for: float = math.inf,
+           alive: Callable[[Any], bool] | None = None) -> Replay:
     """Play ``sc`` with (``guard``) or without the guard core; see the module docstring.
 
     ``engage(state)``: the guard steps only from the first tick at which it returns True
     (None: from the start), e.g. a guard switched on once a tip has started;
     ``utilisation``: the guard is fed the load utilisation at each tick, as the monitor
-    publishes it (the capacity chart at the present pose and payload).
+    publishes it (the capacity chart at the present pose and payload);
+    ``latency`` s: each decision reaches the valves that long after the state it was made
+    from (guard_node's pipeline: a decision is computed from the latest inputs, published
+    when it is done; the next starts from the state of then), rounded up to whole ticks;
+    ``fresh_for`` s: a decision older than this (from its state) is not published, the
+    valves get neutral instead (GuardSupervisor.to_publish: three periods);
+    ``alive(state)``: whether the monitor counts as alive at that tick (None: always).
     """
     m = machine if machine is not None else load_machine(sc.machine_file)
     sim = Simulator(m, slope=sc.slope, boom_angle=sc.boom_angle, stick_angle=sc.stick_angle,
@@ -114,6 +122,10 @@ def replay(sc: Scenario, *, guard: bool = True, config: GuardConfig | None = Non
     out.boom.append(s.boom_angle)
     out.stick.append(s.stick_angle)
     n = int(math.ceil(sc.duration / dt - 1e-9))
+    lag = int(math.ceil(latency / dt - 1e-9))
+    pending: list[tuple[int, Decision]] = []   # (tick it is published at, decision)
+    applied: Decision | None = None
+    busy_until = 0                              # the tick the decision under way is done
     for k in range(n):
         step = player.step(t, {name: getattr(s, name) for name in SIGNALS})
         if step.payload_mass is not None:
@@ -123,16 +135,28 @@ def replay(sc: Scenario, *, guard: bool = True, config: GuardConfig | None = Non
         on = on or (engage is not None and engage(s))
         cmd = op
         if core is not None and on:
-            snap = snapshot_from_measurements(
-                m, sc.slope, boom_angle=s.boom_angle, stick_angle=s.stick_angle,
-                boom_rate=s.boom_rate, stick_rate=s.stick_rate, base_tilt=s.base_tilt,
-                base_tilt_rate=s.base_tilt_rate, payload_mass=payload,
-                boom_command=s.boom_command, stick_command=s.stick_command,
-                pressures=(s.boom_p_in, s.boom_p_out, s.stick_p_in, s.stick_p_out), t=t)
-            u = util(payload, s.boom_angle, s.stick_angle) if util is not None else None
-            d = core.step(t, op, snap, True, u)
-            out.decisions.append(d)
-            cmd = (d.boom, d.stick)
+            if k >= busy_until:
+                try:
+                    snap = snapshot_from_measurements(
+                        m, sc.slope, boom_angle=s.boom_angle, stick_angle=s.stick_angle,
+                        boom_rate=s.boom_rate, stick_rate=s.stick_rate,
+                        base_tilt=s.base_tilt, base_tilt_rate=s.base_tilt_rate,
+                        payload_mass=payload, boom_command=s.boom_command,
+                        stick_command=s.stick_command, pressures=(
+                            s.boom_p_in, s.boom_p_out, s.stick_p_in, s.stick_p_out), t=t)
+                except ValueError:   # as guard_node: a state it cannot predict from
+                    snap = None
+                u = util(payload, s.boom_angle, s.stick_angle) if util is not None else None
+                d = core.step(t, op, snap, True if alive is None else alive(s), u)
+                out.decisions.append(d)
+                pending.append((k + lag, d))
+                busy_until = k + max(1, lag)
+            while pending and pending[0][0] <= k:
+                applied = pending.pop(0)[1]
+            if applied is None or t - applied.t > fresh_for + 1e-9:
+                cmd = (0.0, 0.0)
+            else:
+                cmd = (applied.boom, applied.stick)
             diff = max(abs(cmd[0] - op[0]), abs(cmd[1] - op[1]))
             if diff > CHANGE_TOL:
                 out.changed_ticks += 1

@@ -35,6 +35,7 @@ class GuardSupervisor:
         self.operator = [0.0, 0.0]
         self.op_time: float | None = None
         self.monitor_time: float | None = None
+        self.state_time: float | None = None
         self.monitor_state = ""
         self.utilisation: float | None = None
         self.utilisation_time: float | None = None
@@ -96,11 +97,35 @@ class GuardSupervisor:
         return Decision(now, Mode.FAIL_CLOSED, out[0], out[1], 0.0, 0.0, 0.0,
                         op != (0.0, 0.0), f"{why}: commands neutral")
 
+    def machine_state_heard(self, now: float) -> None:
+        """A valid joint state arrived at ``now``."""
+        self.state_time = now
+
+    def machine_state_fresh(self, now: float, timeout: float) -> bool:
+        """A joint state arrived within ``timeout`` s (the core decides only from those)."""
+        t = self.state_time
+        return t is not None and now - t <= timeout
+
+    @staticmethod
+    def recovering(d: Decision | None, now: float, cfg: GuardConfig) -> bool:
+        """``d`` drives a recovery decided within the last ``cfg.horizon`` s.
+
+        Such a decision is published even late or with the monitor stale: neutral in the
+        middle of a tip is not the safe state (guard_core's module docstring), and the
+        recovery was chosen by a prediction over that horizon.
+        """
+        return d is not None and d.mode is Mode.RECOVER and now - d.t <= cfg.horizon
+
     def to_publish(self, d: Decision | None, now: float, cfg: GuardConfig,
                    operator_timeout: float) -> Decision:
-        """``d`` if fresh (within three periods) and the monitor alive, else neutral."""
+        """``d`` if fresh (three periods) with the monitor alive, or recovering; else neutral.
+
+        Recovering: :meth:`recovering`.
+        """
         fresh = d is not None and now - d.t <= 3.0 / self.rate_hz
         if d is not None and fresh and self.monitor_alive(now, cfg.monitor_timeout):
+            return d
+        if d is not None and self.recovering(d, now, cfg):
             return d
         why = ("monitor stale" if fresh or d is None and self.monitor_time is not None
                else "no fresh decision")
@@ -109,9 +134,13 @@ class GuardSupervisor:
 
     def watchdog(self, now: float, cfg: GuardConfig,
                  operator_timeout: float) -> Decision | None:
-        """Neutral to emit at once when the monitor is dead, once (None: nothing to emit)."""
+        """Neutral to emit at once when the monitor is dead, once (None: nothing to emit).
+
+        Not while a recovery is being published (:meth:`recovering`).
+        """
         if not self.monitor_alive(now, cfg.monitor_timeout) and (
-                self.last is None or self.last.mode is not Mode.FAIL_CLOSED):
+                self.last is None or self.last.mode is not Mode.FAIL_CLOSED) and not (
+                self.recovering(self.last, now, cfg)):
             return self.neutral(now, "monitor stale", operator_timeout=operator_timeout,
                                 advisory=cfg.advisory)
         return None
