@@ -146,6 +146,14 @@ def test_a_tip_under_way_is_recovered_with_the_monitor_stale_then_neutral_at_res
     d = core.step(0.75, (1.0, 0.0), snap(), False)
     assert (d.mode, d.boom, d.stick) == (Mode.FAIL_CLOSED, 0.0, 0.0)
     assert core.step(0.8, (1.0, 0.0), snap(), False).mode is Mode.FAIL_CLOSED
+    # a tip under way and the machine state late: the recovery goes on for one horizon
+    core = GuardCore(GuardConfig(horizon=2.0), LinearPredictor(1e6, 0.0, 0.0, peaks))
+    core.step(0.0, (1.0, 0.0), snap(tilt=math.radians(1.0), rate=0.1), True)
+    d = core.step(1.9, (1.0, 0.0), None, False)
+    assert (d.mode, d.boom, d.stick) == (Mode.RECOVER, 0.0, -1.0)
+    assert "no fresh machine state" in d.reason
+    d = core.step(2.1, (1.0, 0.0), None, False)
+    assert (d.mode, d.boom, d.stick) == (Mode.FAIL_CLOSED, 0.0, 0.0)
     # no tip, the monitor stale: neutral as before; with the override too
     core = GuardCore(GuardConfig(override=True), LinearPredictor(1e6, 0.0, 0.0, peaks))
     d = core.step(0.0, (1.0, 0.0), snap(tilt=math.radians(1.0)), False)

@@ -241,6 +241,7 @@ class GuardCore:
     _recovery: tuple[float, float] = (0.0, 0.0)
     _last_intervened: bool = False
     _utilisation: float | None = None
+    _state_t: float = -math.inf
 
     def step(self, t: float, operator: tuple[float, float], snap: Any | None,
              monitor_alive: bool, utilisation: float | None = None) -> Decision:
@@ -276,6 +277,15 @@ class GuardCore:
         # most likely to fall behind exactly then, its look-ahead being busiest in a tip).
         tipping = snap is not None and (self.mode is Mode.RECOVER
                                         or abs(snap.base_tilt) > cfg.tip_tilt)
+        if snap is None and self.mode is Mode.RECOVER and not cfg.override and (
+                t - self._state_t <= cfg.horizon):
+            # the machine state came late (a starved simulator or network): the recovery
+            # goes on for at most one horizon after the last state, not cut to neutral
+            return (Mode.RECOVER, self._recovery, 0.0, f"no fresh machine state: recovery "
+                    f"boom {self._recovery[0]:+.2f} stick {self._recovery[1]:+.2f} goes on",
+                    math.nan)
+        if snap is not None:
+            self._state_t = t
         if snap is None or not (alive or tipping and not cfg.override):
             self._rest_since = None
             what = "no machine state yet" if snap is None else "monitor stale"
