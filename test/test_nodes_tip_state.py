@@ -181,3 +181,23 @@ def test_samples_while_stale_move_the_latch_but_not_the_shown_state():
     assert sm.state is S.STALE and sm.changes == n and sm.latched
     feed(sm, 0.5, 0.6)
     assert sm.state is S.TIPPING_FRONT and sm.changes == n + 1
+
+
+def test_a_micro_lift_hidden_by_the_median_still_restarts_the_rest_timer():
+    # paper case 1 live: the base back down, then rocking off the front edge for 20 ms at
+    # 0.2 s (tilt ~1e-7 rad, inside the deadband); the median of the decision margins stays
+    # positive through it, the raw margin does not. The rest counts from after the lift.
+    sm = TipStateMachine(TipStateConfig(clear_after=1.0))
+    feed(sm, 0.0, 0.5)
+    feed(sm, 0.51, 1.0, tilt=2 * DEG, tilt_rate=3 * DEG)
+    feed(sm, 1.01, 1.2, raw_front=OK, raw_rear=OK)
+    feed(sm, 1.21, 1.22, tilt=1e-7, raw_front=-30e3, raw_rear=OK)  # decision margins OK
+    assert feed(sm, 1.23, 2.22, raw_front=OK, raw_rear=OK) == [S.TIPPING_FRONT]
+    assert sm.latched and sm.warning  # 1.0 s after the start of the rest, not yet after
+    assert feed(sm, 2.23, 2.3, raw_front=OK, raw_rear=OK) == [S.STABLE]  # the lift's end
+    # the same on the rear edge
+    sm = TipStateMachine(TipStateConfig(clear_after=1.0))
+    feed(sm, 0.0, 0.5, tilt=-2 * DEG, tilt_rate=-3 * DEG)
+    feed(sm, 0.51, 0.6, raw_front=OK, raw_rear=-1.0)
+    assert feed(sm, 0.61, 1.6, raw_front=OK, raw_rear=OK) == [S.TIPPING_REAR]
+    assert feed(sm, 1.61, 1.7, raw_front=OK, raw_rear=OK) == [S.STABLE]

@@ -747,7 +747,8 @@ class MonitorPipeline:
                    or self.forecast_caution)
         decision = Decision(t=t, tilt=tilt, tilt_rate=tilt_rate, front_margin=dec_front,
                             rear_margin=dec_rear, margin_warning=margin_warning,
-                            caution=caution, overturned=self._overturned(tilt, q4, q5))
+                            caution=caution, overturned=self._overturned(tilt, q4, q5),
+                            raw_front=front, raw_rear=rear)
         self._decision = decision
         # stale: the latch keeps following the inputs, but stale is what is shown
         stale = self._stale(mono)

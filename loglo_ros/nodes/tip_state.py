@@ -17,7 +17,13 @@ Rules (issue 11, item 1):
   the tipping angle) and ``tipover/warning`` stays true until the base has been back on both
   edges and at rest (|tilt| < ``rest_tilt``, |tilt rate| < ``rest_rate``, both margins > 0)
   for ``clear_after`` seconds in a row. An impact (the base dropping back, a rock onto the
-  other edge) never clears anything: at most it restarts the rest timer.
+  other edge) never clears anything: at most it restarts the rest timer. "Both margins > 0"
+  is tested on the raw margins as well as on the decision margins: the running median hides
+  a lift shorter than half its window, and the base rocking back off an edge for 20-40 ms
+  just after touchdown (a micro-lift the tilt deadband does not see) is such a lift; with
+  the median alone the rest timer ran through it and the warning cleared up to 0.2 s
+  before the base had been at rest for ``clear_after`` (seen live on paper case 1). An
+  impact spike in the raw margins restarts the timer too, which errs on the safe side.
 - **One edge per event.** The state keeps the edge the event started on; the base rocking
   onto the other edge after an impact does not flip it, unless the tilt over the other
   edge exceeds ``edge_switch_tilt`` (then that is a tip over that edge). The edge the base
@@ -170,7 +176,8 @@ class Decision:
     ``margin_warning``: a margin is below its warning level (the hysteresis latch);
     ``caution``: a tip or a margin below its level is predicted within the horizon, or a
     margin is within the caution band of its level; ``overturned``: the tilt is past the
-    tipping angle.
+    tipping angle. ``raw_front``/``raw_rear`` (N m): the unfiltered margins of the sample,
+    used only by the at-rest test (None: the decision margins stand for them).
     """
 
     t: float
@@ -181,6 +188,8 @@ class Decision:
     margin_warning: bool = False
     caution: bool = False
     overturned: bool = False
+    raw_front: float | None = None
+    raw_rear: float | None = None
 
 
 class TipStateMachine:
@@ -244,8 +253,8 @@ class TipStateMachine:
             elif (edge is not None and self.tip is not MonitorState.OVERTURNED
                   and edge is not self.tip and abs(d.tilt) > cfg.edge_switch_tilt):
                 self.tip = edge
-            at_rest = (edge is None and abs(d.tilt) < cfg.rest_tilt
-                       and abs(d.tilt_rate) < cfg.rest_rate)
+            at_rest = (edge is None and _raw_on_both_edges(d)
+                       and abs(d.tilt) < cfg.rest_tilt and abs(d.tilt_rate) < cfg.rest_rate)
             if not at_rest:
                 self.rest_since = None
             elif self.rest_since is None:
@@ -297,6 +306,12 @@ class TipStateMachine:
             self.changes += 1
         self.state = state
         return changed
+
+
+def _raw_on_both_edges(d: Decision) -> bool:
+    """True when the sample's raw margins (if given) both load their edges (> 0 N m)."""
+    return ((d.raw_front is None or d.raw_front > 0.0)
+            and (d.raw_rear is None or d.raw_rear > 0.0))
 
 
 def is_tip(state: MonitorState) -> bool:
