@@ -6,7 +6,17 @@ from pathlib import Path
 import pytest
 
 from loglo_ros.model.scenario import load_scenario
-from loglo_ros.scoring.corpus import CLASSES, FAMILIES, classify_run, generate, label
+from loglo_ros.scoring.corpus import (
+    CLASSES,
+    FAMILIES,
+    GENERATOR_VERSION,
+    MIX,
+    SHIFT_FAMILIES,
+    SHORT_COUNT,
+    classify_run,
+    generate,
+    label,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 CORPUS = ROOT / "scenarios" / "corpus"
@@ -28,7 +38,25 @@ def test_generate_is_deterministic_and_the_seed_matters():
 
 
 def test_every_family_appears_in_a_small_corpus():
-    assert {e.family for e in generate(3, len(FAMILIES))} == set(FAMILIES)
+    assert {e.family for e in generate(3, len(MIX))} == set(MIX)
+
+
+def test_scenarios_beyond_the_short_count_are_shift_stretches_and_the_first_keep_their_bytes():
+    short = generate(4, SHORT_COUNT)
+    long = generate(4, SHORT_COUNT + 5)
+    assert [e.text for e in long[:SHORT_COUNT]] == [e.text for e in short]
+    assert [e.family for e in long[SHORT_COUNT:]] == [
+        SHIFT_FAMILIES[i % len(SHIFT_FAMILIES)] for i in range(5)]
+    assert {e.intended for e in long[SHORT_COUNT:]} == {"stable"}
+
+
+def test_the_shipped_corpus_holds_two_hours_of_stable_operation():
+    # issue 11: at most 1 false alarm per hour of stable operation needs hours to show it;
+    # the stable scenarios alone (the tipping ones add their stretches before the onset)
+    stable_s = sum(v["duration_s"] for v in LABELS["scenarios"].values()
+                   if v["class"] == "stable")
+    assert stable_s >= 2 * 3600.0
+    assert LABELS["generator_version"] == GENERATOR_VERSION
 
 
 def test_generate_refuses_bad_arguments():
@@ -73,7 +101,7 @@ def _pick(family: str) -> str:
 
 
 @pytest.mark.parametrize("family", ["stable_pick", "tip_front_curl", "overturn_front",
-                                    "tip_rear_swing"])
+                                    "tip_rear_swing", "shift_heavy"])
 def test_label_of_a_sample_matches_a_fresh_simulation(family):
     name = _pick(family)
     v = LABELS["scenarios"][name]

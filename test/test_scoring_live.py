@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 
 from loglo_ros.cli import main
+from loglo_ros.scoring.corpus import SHIFT_FAMILIES
 
 ROOT = Path(__file__).resolve().parents[1]
 CORPUS = ROOT / "scenarios" / "corpus"
@@ -30,7 +31,9 @@ def subset(seed=SUBSET_SEED):
     rng = random.Random(seed)
     names = sorted(LABELS)
     tipping = [n for n in names if LABELS[n]["class"] in ("tip_front", "tip_rear")]
-    stable = [n for n in names if LABELS[n]["class"] == "stable"]
+    # the short stable scenarios (the shift stretches of generator version 4 last minutes)
+    stable = [n for n in names if LABELS[n]["class"] == "stable"
+              and LABELS[n]["family"] not in SHIFT_FAMILIES]
     return rng.sample(tipping, 2) + rng.sample(stable, 1)
 
 

@@ -22,6 +22,17 @@ written). The families, in the mix
 - ``tip_rear_swing``: a fast swing-up into the boom's end stop on a steep uphill slope
   (``rear_tip_swing_up.yaml``): a small tip over the rear edge.
 
+Those six fill the first :data:`SHORT_COUNT` (60) scenarios of a corpus. Every scenario
+beyond is a stretch of a shift (generator version 4: what "at most 1 false alarm per hour of
+stable operation" needs, hours of it), the :data:`SHIFT_FAMILIES` in turn, 3-4.5 minutes
+each of pick-and-place cycles with no slewing, every motion stopped at its target angle by
+a trigger (so the cycles never drift into an end stop):
+
+- ``shift_pick``: 500-2500 kg at mid reach, |slope| <= 4 deg;
+- ``shift_slope``: 500-2000 kg on a 4-8 deg slope, uphill or downhill;
+- ``shift_heavy``: 2000-2700 kg with less reach, |slope| <= 3 deg: loads near the envelope
+  (the least front margin 150-190 kN m, three times the default warning level).
+
 The speeds (lever magnitudes, ramp times), loads, poses and slopes are drawn per scenario.
 Which class a scenario really falls in is not assumed: :func:`label` runs the simulator and
 records the class (``stable``, ``tip_front``, ``tip_rear``, ``overturn_front``,
@@ -41,8 +52,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["CLASSES", "FAMILIES", "MIX", "CorpusEntry", "classify_run", "generate",
-           "label", "write_corpus"]
+__all__ = ["CLASSES", "FAMILIES", "MIX", "SHIFT_FAMILIES", "SHORT_COUNT", "CorpusEntry",
+           "classify_run", "generate", "label", "write_corpus"]
 
 #: The classes a scenario is labelled with (from the simulation).
 CLASSES = ("stable", "tip_front", "tip_rear", "overturn_front", "overturn_rear")
@@ -59,6 +70,9 @@ FAMILIES: dict[str, str] = {
     "tip_front_drop": "tip_front",
     "overturn_front": "overturn_front",
     "tip_rear_swing": "tip_rear",
+    "shift_pick": "stable",
+    "shift_slope": "stable",
+    "shift_heavy": "stable",
 }
 
 #: Share of each family in a corpus (rounded to whole scenarios, largest remainders first).
@@ -73,8 +87,9 @@ MIX: dict[str, float] = {
 
 #: Version of the generator: bump it when a change alters the files a seed gives.
 #: 3: re-tuned for the metering valves of issue 12 (stable_pick's boom lowering, the curl
-#: family's loads and its gentler stop).
-GENERATOR_VERSION = 3
+#: family's loads and its gentler stop). 4: scenarios beyond the 60th are long shift
+#: stretches of stable work (:data:`SHIFT_FAMILIES`); the first 60 are those of version 3.
+GENERATOR_VERSION = 4
 
 
 @dataclass(frozen=True)
@@ -341,7 +356,110 @@ def _tip_rear_swing(rng: np.random.Generator) -> tuple[str, str]:
     return story, body
 
 
+#: Shift families (generator version 4): long stretches of stable work, one per scenario
+#: beyond the first :data:`SHORT_COUNT` of a corpus, drawn in turn.
+SHIFT_FAMILIES = ("shift_pick", "shift_slope", "shift_heavy")
+
+#: The first scenarios of a corpus follow :data:`MIX` over at most this many (so the 60
+#: scenarios of generator version 3 keep their bytes); the rest are shift scenarios.
+SHORT_COUNT = 60
+
+
+def _shift(rng: np.random.Generator, *, slope: tuple[float, float], mass: tuple[float, float],
+           reach: tuple[float, float], what: str) -> tuple[str, str]:
+    """Pick-and-place cycles for 3-4.5 minutes, each motion stopped at its target angle.
+
+    Every cycle: the load picked at rest in the home pose (a payload step while the arm is
+    still, then a pause), boom let down and stick opened by valve commands until each
+    reaches its drawn out angle (a trigger eases that lever back), the load set down once
+    the stick has stopped, a dwell, the empty arm driven back until each joint is home
+    again (a trigger per joint). The triggers close the loop on the joint angles, so the
+    cycles do not drift towards an end stop however the hydraulics meter the flow (the
+    loaded boom lowers faster than the empty one rises). ``reach``: how far the stick opens
+    per cycle (deg); the boom goes down 6-12 deg.
+    """
+    sl = _r(rng.uniform(*slope), 1) * (1.0 if rng.uniform() < 0.5 else -1.0)
+    b_h = _r(rng.uniform(32.0, 42.0), 1)
+    s_h = _r(rng.uniform(-118.0, -105.0), 1)
+    duration = _r(rng.uniform(180.0, 270.0), 1)
+    n = int(duration / 7.0) + 1  # more cycles than fit: the unfired ones do nothing
+    m0 = _r(rng.uniform(*mass), -1)
+    trig = []
+    prev = None
+    masses = []
+    for k in range(n):
+        m = m0 if k == 0 else _r(rng.uniform(*mass), -1)
+        masses.append(m)
+        pause = _r(rng.uniform(0.8, 3.0))
+        ramp = _r(rng.uniform(0.3, 0.8))
+        ub = _r(-rng.uniform(0.28, 0.36))
+        us = _r(rng.uniform(0.6, 0.9))
+        b_o = _r(b_h - rng.uniform(6.0, 12.0), 1)
+        s_o = _r(s_h + rng.uniform(*reach), 1)
+        dwell = _r(rng.uniform(0.5, 2.0))
+        ub_back = _r(rng.uniform(0.5, 0.8))
+        us_back = _r(-rng.uniform(0.6, 0.9))
+        go = (f"  - name: pick_{k}\n"
+              + (f"    after: {prev}\n" if prev else "")
+              + ("    when: {t: {above: 0.5}}\n" if prev is None else
+                 f"    when: {{boom_angle_deg: {{above: {_num(_r(b_h - 0.5, 1))}}}, "
+                 "boom_rate_deg: {below: 0.5}, stick_rate_deg: {above: -0.5}}\n")
+              + (f"    payload_mass: {_num(m)}\n" if k > 0 else "")
+              + "    commands:\n"
+              f"      boom: {_inline([(0.0, 0.0), (pause, 0.0), (_r(pause + ramp), ub)])}\n"
+              f"      stick: {_inline([(0.0, 0.0), (pause, 0.0), (_r(pause + ramp), us)])}\n")
+        trig.append(go)
+        trig.append(f"  - name: boom_out_{k}\n    after: pick_{k}\n"
+                    f"    when: {{boom_angle_deg: {{below: {_num(b_o)}}}}}\n"
+                    f"    commands: {{boom: {_inline([(0.0, ub), (ramp, 0.0)])}}}\n")
+        trig.append(f"  - name: stick_out_{k}\n    after: pick_{k}\n"
+                    f"    when: {{stick_angle_deg: {{above: {_num(s_o)}}}}}\n"
+                    f"    commands: {{stick: {_inline([(0.0, us), (ramp, 0.0)])}}}\n")
+        d0, d1 = dwell, _r(dwell + ramp)
+        # each trigger is armed by the one before it in the cycle and tests where the
+        # joints are now, so none can fire late in a later cycle
+        trig.append(f"  - name: set_down_{k}\n    after: boom_out_{k}\n"
+                    f"    when: {{stick_angle_deg: {{above: {_num(_r(s_o - 1.0, 1))}}}, "
+                    "stick_rate_deg: {below: 0.5}}\n"
+                    "    payload_mass: 0.0\n"
+                    "    commands:\n"
+                    f"      boom: {_inline([(0.0, 0.0), (d0, 0.0), (d1, ub_back)])}\n"
+                    f"      stick: {_inline([(0.0, 0.0), (d0, 0.0), (d1, us_back)])}\n")
+        trig.append(f"  - name: boom_home_{k}\n    after: set_down_{k}\n"
+                    f"    when: {{boom_angle_deg: {{above: {_num(b_h)}}}}}\n"
+                    f"    commands: {{boom: {_inline([(0.0, ub_back), (ramp, 0.0)])}}}\n")
+        trig.append(f"  - name: stick_home_{k}\n    after: set_down_{k}\n"
+                    f"    when: {{stick_angle_deg: {{below: {_num(s_h)}}}}}\n"
+                    f"    commands: {{stick: {_inline([(0.0, us_back), (ramp, 0.0)])}}}\n")
+        prev = f"stick_home_{k}"
+    body = _top(f"pick-and-place cycles of {min(masses):g}-{max(masses):g} kg {what} on a "
+                f"{sl:g} deg slope for {duration:g} s; never tips", duration, sl, b_h, s_h,
+                m0)
+    body += "triggers:\n" + "".join(trig)
+    story = (f"A stretch of a shift: pick-and-place cycles {what}, no slewing, each motion "
+             "stopped at its target angle.")
+    return story, body
+
+
+def _shift_pick(rng: np.random.Generator) -> tuple[str, str]:
+    return _shift(rng, slope=(0.0, 4.0), mass=(500.0, 2500.0), reach=(25.0, 45.0),
+                  what="at mid reach")
+
+
+def _shift_slope(rng: np.random.Generator) -> tuple[str, str]:
+    return _shift(rng, slope=(4.0, 8.0), mass=(500.0, 2000.0), reach=(25.0, 40.0),
+                  what="on a slope")
+
+
+def _shift_heavy(rng: np.random.Generator) -> tuple[str, str]:
+    return _shift(rng, slope=(0.0, 3.0), mass=(2000.0, 2700.0), reach=(20.0, 28.0),
+                  what="with loads near the envelope")
+
+
 _BUILDERS: dict[str, Callable[[np.random.Generator], tuple[str, str]]] = {
+    "shift_pick": _shift_pick,
+    "shift_slope": _shift_slope,
+    "shift_heavy": _shift_heavy,
     "stable_pick": _stable_pick,
     "stable_slow": _stable_slow,
     "tip_front_curl": _tip_front_curl,
@@ -362,8 +480,11 @@ def generate(seed: int, count: int) -> list[CorpusEntry]:
         raise ValueError(f"count must be >= 1, got {count}")
     if seed < 0:
         raise ValueError(f"seed must be >= 0, got {seed}")
+    short = min(count, SHORT_COUNT)
+    families = _mix_counts(short) + [SHIFT_FAMILIES[i % len(SHIFT_FAMILIES)]
+                                     for i in range(count - short)]
     out = []
-    for k, family in enumerate(_mix_counts(count)):
+    for k, family in enumerate(families):
         rng = np.random.default_rng([seed, k])
         name = f"corpus_{seed}_{k:03d}_{family}"
         story, body = _BUILDERS[family](rng)
