@@ -85,3 +85,30 @@ def test_a_stale_blip_long_before_the_onset_is_not_the_events_warning():
 def test_changes_keeps_only_new_values():
     assert changes([(0, "a"), (1, "a"), (2, "b"), (3, "b"), (4, "a")]) == [
         (0, "a"), (2, "b"), (4, "a")]
+
+
+def test_the_events_are_the_scorers_with_the_tilt_at_rest_as_the_end():
+    from loglo_ros.scoring.rules import tip_events as scorer_events
+
+    ours = tip_events(PHASES, TILTS, clear_after=1.0)
+    theirs = scorer_events(PHASES, 20.0, rest_gap=1.0, settled=[(0.0, True), (8.0, False),
+                                                                 (9.5, True), (9.8, False),
+                                                                 (12.0, True)])
+    assert [(e["onset_t"], e["onsets"], e["edge"], e["rest_t"]) for e in ours] == [
+        (e.onset, list(e.onsets), e.edge, e.end) for e in theirs]
+
+
+def test_the_base_still_moving_after_the_phase_is_stable_extends_the_event():
+    tilts = _tilts([(8.0, 0.5 * DEG, 2 * DEG), (9.5, 0.0, 1.0 * DEG), (10.2, 0.0, 0.0)])
+    (ev,) = tip_events([(0.0, "stable"), (8.0, "tip_front"), (9.5, "stable")], tilts)
+    assert ev["rest_t"] == pytest.approx(10.2) and ev["end_t"] == pytest.approx(11.2)
+    # moving on both edges with no tip onset is not an event
+    assert tip_events([(0.0, "stable")], _tilts([(3.0, 0.0, 2 * DEG), (4.0, 0.0, 0.0)])) == []
+
+
+def test_a_stale_stretch_inside_the_alarm_keeps_its_lead_as_the_scorer_does():
+    states = [(0.0, "stable"), (5.0, "caution"), (6.0, "stale"), (6.2, "warning"),
+              (8.05, "tipping_front"), (13.05, "stable")]
+    warnings = [(0.0, False), (6.0, True), (13.05, False)]
+    (ev,) = tip_report(states, warnings, PHASES, TILTS)["events"]
+    assert ev["lead_time_s"] == pytest.approx(3.0) and ev["first_alert_t"] == pytest.approx(5.0)

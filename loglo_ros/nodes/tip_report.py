@@ -9,9 +9,12 @@ base tilt with its rate, and answers, per tip event:
   and at rest (phase ``stable``, |tilt| < ``rest_tilt``, |tilt rate| < ``rest_rate``) for
   ``clear_after`` seconds: ``rest_t`` is when that rest began, ``end_t = rest_t +
   clear_after``. ``left_rest_band``: the tilt reached ``rest_tilt`` during the event (a
-  lift the operator can see; the micro-lift of a jerk start may stay below it);
-- **lead_time_s**: onset minus the start of the raised episode (``caution`` or above) that
-  is still up at the onset; None when the state was not raised at the onset (a miss);
+  lift the operator can see; the micro-lift of a jerk start may stay below it). The events
+  are the scorer's (:func:`loglo_ros.scoring.rules.tip_events`, given the tilt's rest);
+- **lead_time_s**: onset minus the start of the scorer's alarm episode
+  (:func:`loglo_ros.scoring.rules.alarm_episodes`: ``caution`` or above, ``stale`` seen
+  through) that is up at the onset, or minus the previous event's rest inside the same
+  episode; None when no episode was up at the onset (a miss);
 - **state_changes**: changes of ``tipover/state`` from the previous event's end (plus
   ``grace``) to this event's end (plus ``grace``: the monitor clears a moment after the
   simulator's rest, on its own estimate of the tilt rate); the start-up (``stale`` until
@@ -32,9 +35,11 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
+from ..scoring.rules import alarm_episodes, announcing, lead_time
+from ..scoring.rules import tip_events as find_events
+
 REST_TILT = math.radians(0.1)
 REST_RATE = math.radians(0.5)
-RAISED = ("caution", "warning", "tipping_front", "tipping_rear", "overturned")
 
 
 def changes(series: Sequence[tuple[float, Any]]) -> list[tuple[float, Any]]:
@@ -56,50 +61,32 @@ def tip_events(phases: Sequence[tuple[float, str]],
                tilts: Sequence[tuple[float, float, float]], *, clear_after: float = 1.0,
                rest_tilt: float = REST_TILT, rest_rate: float = REST_RATE,
                ) -> list[dict[str, Any]]:
-    """The tip events of a run (see the module docstring).
+    """The tip events of a run (see the module docstring), as the scorer finds them.
 
     ``phases``: (t, model phase value); ``tilts``: (t, tilt rad, tilt rate rad/s), sorted.
-    Each event: ``onset_t``, ``onsets``, ``edge`` (of the first onset), ``rest_t`` and
-    ``end_t`` (None if the run ended first), ``peak_tilt_deg``, ``left_rest_band``.
+    The events are :func:`loglo_ros.scoring.rules.tip_events` of the phase changes, with
+    the base still where |tilt| < ``rest_tilt`` and |tilt rate| < ``rest_rate`` and
+    ``clear_after`` as the rest that ends an event. Each event: ``onset_t``, ``onsets``,
+    ``edge`` (of the first onset), ``rest_t`` and ``end_t = rest_t + clear_after`` (None if
+    the run ended before that rest had lasted ``clear_after``), ``peak_tilt_deg``,
+    ``left_rest_band``.
     """
     ph = changes(phases)
-    onsets = [(t, p) for (t, p), (_, prev) in zip(ph[1:], ph[:-1], strict=True)
-              if prev == "stable" and p != "stable"]
-    if ph and ph[0][1] != "stable":
-        onsets.insert(0, ph[0])
+    settled = changes([(t, abs(tilt) < rest_tilt and abs(rate) < rest_rate)
+                       for t, tilt, rate in tilts])
+    t_end = max([t for t, _, _ in tilts[-1:]] + [t for t, _ in ph[-1:]], default=0.0)
     events: list[dict[str, Any]] = []
-    i = 0
-    while i < len(onsets):
-        t_on, p_on = onsets[i]
-        ev: dict[str, Any] = {"onset_t": t_on, "onsets": [t_on],
-                              "edge": {"tip_front": "front", "tip_rear": "rear"}.get(
-                                  p_on, p_on)}
-        rest_since: float | None = None
-        peak = 0.0
-        ev["rest_t"] = ev["end_t"] = None
-        for t, tilt, rate in tilts:
-            if t < t_on:
-                continue
-            if abs(tilt) > abs(peak):
-                peak = tilt
-            resting = (_value_at(ph, t, "stable") == "stable" and abs(tilt) < rest_tilt
-                       and abs(rate) < rest_rate)
-            if not resting:
-                rest_since = None
-                continue
-            if rest_since is None:
-                rest_since = t
-            if t - rest_since >= clear_after - 1e-9:
-                ev["rest_t"], ev["end_t"] = rest_since, rest_since + clear_after
-                break
-        i += 1
-        end = ev["end_t"] if ev["end_t"] is not None else math.inf
-        while i < len(onsets) and onsets[i][0] < end:
-            ev["onsets"].append(onsets[i][0])
-            i += 1
-        ev["peak_tilt_deg"] = math.degrees(peak)
-        ev["left_rest_band"] = abs(peak) >= rest_tilt
-        events.append(ev)
+    for e in find_events(ph, t_end, rest_gap=clear_after, settled=settled):
+        rested = e.ended and t_end - e.end >= clear_after - 1e-9
+        rest_t = e.end if rested else None
+        until = e.end if rested else math.inf
+        peak = max((tilt for t, tilt, _ in tilts if e.onset <= t <= until),
+                   key=abs, default=0.0)
+        events.append({"onset_t": e.onset, "onsets": list(e.onsets), "edge": e.edge,
+                       "rest_t": rest_t,
+                       "end_t": rest_t + clear_after if rest_t is not None else None,
+                       "peak_tilt_deg": math.degrees(peak),
+                       "left_rest_band": abs(peak) >= rest_tilt})
     return events
 
 
@@ -127,19 +114,16 @@ def tip_report(states: Sequence[tuple[float, str]], warnings: Sequence[tuple[flo
     w_after = wn[j:]
     events = tip_events(phases, tilts, clear_after=clear_after, rest_tilt=rest_tilt,
                         rest_rate=rest_rate)
+    t_end = max([t for t, _ in st[-1:]] + [t for t, _, _ in tilts[-1:]], default=0.0)
+    episodes = alarm_episodes(st, t_end)
     prev_end = -math.inf
+    prev_rest = -math.inf
     for ev in events:
         onset = ev["onset_t"]
         end = ev["end_t"] + grace if ev["end_t"] is not None else math.inf
-        # the raised episode up at the onset, and when it began
-        lead = None
-        if _value_at(st, onset, "stale") in RAISED:
-            start = onset
-            for t, v in reversed([c for c in st if c[0] <= onset]):
-                if v not in RAISED:
-                    break
-                start = t
-            lead = onset - start
+        # the alarm episode up at the onset (the scorer's rule), and its lead
+        ep = announcing(episodes, onset)
+        lead = lead_time(onset, ep, prev_rest) if ep is not None else None
         ev["first_alert_t"] = onset - lead if lead is not None else None
         ev["lead_time_s"] = lead
         ev["state_changes"] = sum(1 for t, _ in transitions if prev_end < t <= end)
@@ -157,6 +141,7 @@ def tip_report(states: Sequence[tuple[float, str]], warnings: Sequence[tuple[flo
         ev["warning_held"] = (rise is not None and rise <= rest_t
                               and (cleared is None or cleared >= rest_t))
         prev_end = end
+        prev_rest = ev["rest_t"] if ev["rest_t"] is not None else math.inf
     significant = [ev for ev in events if ev["left_rest_band"]]
     return {"state_changes": [{"t": t, "state": v} for t, v in st], "events": events,
             "lead_time_s": significant[0]["lead_time_s"] if significant else None}

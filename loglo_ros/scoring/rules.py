@@ -45,7 +45,8 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 __all__ = ["ALARM_STATES", "Episode", "EventScore", "RunScore", "TipEvent", "Totals",
-           "alarm_episodes", "score_run", "tip_events", "totals", "without_stale"]
+           "alarm_episodes", "announcing", "lead_time", "score_run", "tip_events", "totals",
+           "without_stale"]
 
 #: Monitor states that are an alarm (a tip announced or under way).
 ALARM_STATES = frozenset({"caution", "warning", "tipping_front", "tipping_rear",
@@ -63,12 +64,16 @@ Timeline = Sequence[tuple[float, str]]
 
 @dataclass(frozen=True)
 class TipEvent:
-    """A tip event: onset (s), end (s, back at rest or the end of the run), the first edge."""
+    """A tip event: onset (s), end (s, back at rest or the end of the run), the first edge.
+
+    ``onsets``: every tip onset (s) the event took in, the first being ``onset``.
+    """
 
     onset: float
     end: float
     edge: str
     ended: bool = True
+    onsets: tuple[float, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -161,22 +166,61 @@ def _intervals(timeline: Timeline, member: Iterable[str], t_end: float
     return out
 
 
-def tip_events(phases: Timeline, t_end: float, *, rest_gap: float = REST_GAP
-               ) -> list[TipEvent]:
-    """The tip events of a phase timeline (values: the simulator's phase strings)."""
+def _edge(phase: str) -> str:
+    return {"tip_front": "front", "tip_rear": "rear", "both_lift": "both"}.get(phase, phase)
+
+
+def tip_events(phases: Timeline, t_end: float, *, rest_gap: float = REST_GAP,
+               settled: Sequence[tuple[float, bool]] | None = None) -> list[TipEvent]:
+    """The tip events of a phase timeline (values: the simulator's phase strings).
+
+    ``settled``: optionally, the changes of "the base is still" ((t, bool): |tilt| and
+    |tilt rate| inside the monitor's at-rest band, issue 11's 0.1 deg and 0.5 deg/s). With
+    it the base is back at rest only where the phase is ``stable`` and the base is still:
+    an event ends (``end``) where such a rest begins that lasts ``rest_gap`` or to the end
+    of the run. Events start at tip onsets (the phase leaving ``stable``) only; a stretch
+    where the base moves on both edges is not an event, but it belongs to an event it
+    touches within ``rest_gap``.
+    """
     _check_sorted(phases, "phase timeline")
-    non_rest = {v for _, v in phases if v not in REST_PHASES}
-    raw = _intervals(phases, non_rest, t_end)
-    events: list[TipEvent] = []
-    for start, end, vals in raw:
-        if events and start - events[-1].end < rest_gap:
-            prev = events[-1]
-            events[-1] = TipEvent(prev.onset, end, prev.edge, end < t_end)
+    timeline: list[tuple[float, str]] = list(phases)
+    if settled is not None:
+        _check_sorted([(t, str(v)) for t, v in settled], "settled timeline")
+        times = sorted({t for t, _ in phases} | {t for t, _ in settled})
+        timeline = []
+        ip = iset = -1
+        for t in times:
+            while ip + 1 < len(phases) and phases[ip + 1][0] <= t:
+                ip += 1
+            while iset + 1 < len(settled) and settled[iset + 1][0] <= t:
+                iset += 1
+            ph = phases[ip][1] if ip >= 0 else "stable"
+            still = settled[iset][1] if iset >= 0 else True
+            timeline.append((t, "unsettled" if ph in REST_PHASES and not still else ph))
+    non_rest = {v for _, v in timeline if v not in REST_PHASES}
+    groups: list[list[tuple[float, float, list[str], list[float]]]] = []
+    prev_v = "stable"
+    on_times: list[float] = []
+    for t, v in timeline:  # the onsets: the phase leaving stable
+        if v not in REST_PHASES and v != "unsettled" and prev_v in REST_PHASES | {
+                "unsettled"}:
+            on_times.append(t)
+        prev_v = v
+    for start, end, vals in _intervals(timeline, non_rest, t_end):
+        ons = [t for t in on_times if start <= t < max(end, start + 1e-12)]
+        item = (start, end, vals, ons)
+        if groups and start - groups[-1][-1][1] < rest_gap:
+            groups[-1].append(item)
         else:
-            first = vals[0]
-            edge = ("front" if first == "tip_front" else "rear" if first == "tip_rear"
-                    else "both" if first == "both_lift" else first)
-            events.append(TipEvent(start, end, edge, end < t_end))
+            groups.append([item])
+    events: list[TipEvent] = []
+    for g in groups:
+        ons = [t for item in g for t in item[3]]
+        if not ons:
+            continue  # the base moving on both edges, no tip
+        first = next(v for item in g for v in item[2] if v != "unsettled")
+        end = g[-1][1]
+        events.append(TipEvent(ons[0], end, _edge(first), end < t_end, tuple(ons)))
     return events
 
 
@@ -199,6 +243,20 @@ def alarm_episodes(states: Timeline, t_end: float) -> list[Episode]:
     _check_sorted(states, "state timeline")
     return [Episode(s, e, max(vals, key=lambda v: _RANK[v]))
             for s, e, vals in _intervals(without_stale(states), ALARM_STATES, t_end)]
+
+
+def announcing(episodes: Sequence[Episode], onset: float) -> Episode | None:
+    """The episode active at a tip ``onset`` (started before it, not over): None, a miss."""
+    return next((ep for ep in episodes if ep.start < onset <= ep.end), None)
+
+
+def lead_time(onset: float, episode: Episode, prev_end: float = -math.inf) -> float:
+    """The lead time (s) of a tip announced by ``episode``.
+
+    ``onset`` minus the episode's start, or minus ``prev_end`` (the end of the previous tip
+    event) when that event was inside the same episode.
+    """
+    return onset - max(episode.start, prev_end)
 
 
 def _changes_between(states: Timeline, a: float, b: float) -> int:
@@ -230,12 +288,12 @@ def score_run(name: str, phases: Timeline, states: Timeline, *, t_start: float,
                      episodes=len(episodes), stale_time=stale, expected=expected)
     prev_end = -math.inf
     for ev in events:
-        active = next((ep for ep in episodes if ep.start < ev.onset <= ep.end), None)
+        active = announcing(episodes, ev.onset)
         at_start = ev.onset <= t_start
         first_after = next((ep.start for ep in episodes if ep.start >= ev.onset), None)
         lead = None
         if active is not None and not at_start:
-            lead = ev.onset - max(active.start, prev_end)
+            lead = lead_time(ev.onset, active, prev_end)
         reaction = None
         if active is None and first_after is not None:
             reaction = first_after - ev.onset
