@@ -14,7 +14,13 @@ from loglo_ros.demo import Record, write_mcap
 from loglo_ros.model.hybrid import CSV_FIELDS
 from loglo_ros.scoring.offline import MONITOR_COLUMNS, append_columns, run_monitor
 from loglo_ros.scoring.report import collect, score_paths
-from loglo_ros.scoring.sources import changes, from_mcap, from_run_dir, phases_from_events
+from loglo_ros.scoring.sources import (
+    alarm_state,
+    changes,
+    from_mcap,
+    from_run_dir,
+    phases_from_events,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 CORPUS = ROOT / "scenarios" / "corpus"
@@ -125,8 +131,9 @@ def _js(t):
     return js.serialize()
 
 
-def _recording(path, phases, states, t_end=10.0, ns=""):
-    """An MCAP of joint states every 0.1 s with phase and state messages at given times."""
+def _recording(path, phases, states, t_end=10.0, ns="", warnings=(), ttts=()):
+    """An MCAP of joint states every 0.1 s with phase and state messages at given times
+    (and ``tipover/warning``, then ``tipover/predicted/time_to_tip``, before the state)."""
     recs = []
     k = 0
     for i in range(int(t_end * 10) + 1):
@@ -136,9 +143,18 @@ def _recording(path, phases, states, t_end=10.0, ns=""):
         for tp, v in phases:
             if abs(tp - t) < 1e-9:
                 recs.append(Record(f"{ns}/model/phase", "std_msgs/msg/String", k + 1, _string(v)))
+        for tw, v in warnings:
+            if abs(tw - t) < 1e-9:
+                recs.append(Record(f"{ns}/tipover/warning", "std_msgs/msg/Bool", k + 2,
+                                   ros.std_msgs.msg.Bool(data=v).serialize()))
+        for tt, v in ttts:
+            if abs(tt - t) < 1e-9:
+                recs.append(Record(f"{ns}/tipover/predicted/time_to_tip",
+                                   "std_msgs/msg/Float64", k + 3,
+                                   ros.std_msgs.msg.Float64(data=v).serialize()))
         for ts, v in states:
             if abs(ts - t) < 1e-9:
-                recs.append(Record(f"{ns}/tipover/state", "std_msgs/msg/String", k + 2,
+                recs.append(Record(f"{ns}/tipover/state", "std_msgs/msg/String", k + 4,
                                    _string(v)))
     write_mcap(path, recs)
     return path
@@ -155,6 +171,41 @@ def test_an_mcap_recording_is_scored_on_the_joint_state_stamps(tmp_path):
     [r] = score_paths([p])
     assert r.misses == 0 and r.lead_times == [pytest.approx(1.5)]
     assert r.stale_time == pytest.approx(0.2)
+
+
+def test_an_mcap_scores_the_first_predicted_tip_or_warning_as_the_alarm(tmp_path):
+    # the recorded state says caution only at 4.0 s; the look-ahead predicted the tip at
+    # 3.0 s and the warning rose at 3.5 s (a state message lost, or late): the lead counts
+    # from the first caution or warning, 2.0 s, as the offline monitor's state would
+    phases = [(0.0, "stable"), (5.0, "tip_front"), (6.0, "stable")]
+    ttts = [(0.0, math.inf), (3.0, 1.9), (7.0, math.inf)]
+    warnings = [(0.0, True), (0.2, False), (3.5, True), (8.0, False)]
+    states = [(0.0, "stale"), (0.2, "stable"), (4.0, "caution"), (5.0, "tipping_front"),
+              (8.0, "stable")]
+    p = _recording(tmp_path / "rec.mcap", phases, states, warnings=warnings, ttts=ttts)
+    tl = from_mcap(p)
+    assert tl.states == ((0.0, "stale"), (0.2, "stable"), (3.0, "caution"), (3.5, "warning"),
+                         (5.0, "tipping_front"), (8.0, "stable"))
+    [r] = score_paths([p])
+    assert r.lead_times == [pytest.approx(2.0)] and r.misses == 0 and not r.false_alarms
+    # a prediction withdrawn with no tip near it is a false alarm from the MCAP alone
+    p = _recording(tmp_path / "fa.mcap", [(0.0, "stable")], [(0.0, "stable")],
+                   ttts=[(0.0, math.inf), (2.0, 1.5), (2.5, math.inf)])
+    [r] = score_paths([p])
+    assert [(e.start, e.end) for e in r.false_alarms] == [(2.0, 2.5)]
+
+
+def test_the_topics_of_one_sample_in_any_order_make_no_extra_state_change(tmp_path):
+    # at 1.0 s the prediction (k+3) is recorded before the state (k+4) says warning: no
+    # zero-length caution in between is scored (it would be one more state change)
+    p = _recording(tmp_path / "o.mcap", [(0.0, "stable")],
+                   [(0.0, "stable"), (1.0, "warning"), (2.0, "stable")],
+                   ttts=[(0.0, math.inf), (1.0, 0.5), (2.0, math.inf)])
+    tl = from_mcap(p)
+    assert tl.states == ((0.0, "stable"), (1.0, "warning"), (2.0, "stable"))
+    assert alarm_state("stale", True, 1.0) == "stale"
+    assert alarm_state("tipping_rear", True, 0.5) == "tipping_rear"
+    assert alarm_state("stable", None, None) == "stable"
 
 
 def test_an_mcap_without_the_monitor_is_refused_by_name(tmp_path):

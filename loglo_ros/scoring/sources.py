@@ -10,9 +10,14 @@ sample time, all in simulation seconds.
 - a run directory written by ``loglo-ros scenario run`` (:func:`from_run_dir`):
   ``trajectory.csv`` and ``events.json``; without monitor columns (a run written before
   them) the offline monitor is run on the CSV first;
-- an MCAP recording (:func:`from_mcap`): ``model/phase`` (the simulator's phase) and
-  ``tipover/state`` (the monitor's), each message placed at the stamp of the newest
-  ``joint_states`` received before it, as the demo's own summary does.
+- an MCAP recording (:func:`from_mcap`): ``model/phase`` (the simulator's phase) and the
+  monitor's ``tipover/state``, ``tipover/warning`` and ``tipover/predicted/time_to_tip``,
+  each message placed at the stamp of the newest ``joint_states`` received before it, as
+  the demo's own summary does. The alarm is what any of the three says (:func:`alarm_state`):
+  a raised warning is at least ``warning``, a predicted tip (a finite time to tip: one
+  within the horizon) at least ``caution`` (issue 11's definition of caution), so a lead
+  time counts from the first caution or warning as offline, where the monitor's state
+  column holds both, even when a state message was lost or came after the other topics.
 """
 
 from __future__ import annotations
@@ -27,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Timelines", "changes", "from_mcap", "from_run", "from_run_dir",
+__all__ = ["Timelines", "alarm_state", "changes", "from_mcap", "from_run", "from_run_dir",
            "phases_from_events"]
 
 
@@ -133,6 +138,27 @@ def _suffix(topic: str, name: str) -> bool:
     return topic == name or topic.endswith("/" + name)
 
 
+_ALARM_RANK = {"caution": 1, "warning": 2, "tipping_front": 3, "tipping_rear": 3,
+               "overturned": 4}
+
+
+def alarm_state(state: str, warning: bool | None, time_to_tip: float | None) -> str:
+    """The state to score from the monitor's three topics' latest values.
+
+    ``stale`` stays ``stale`` (the monitor failing closed, seen through by the rules); else
+    the highest of ``state``, ``warning`` when the warning is raised and ``caution`` when a
+    tip is predicted (``time_to_tip`` finite). None: the topic was not (yet) recorded.
+    """
+    if state == "stale":
+        return state
+    best = state
+    for v, on in (("warning", bool(warning)),
+                  ("caution", time_to_tip is not None and math.isfinite(time_to_tip))):
+        if on and _ALARM_RANK.get(v, 0) > _ALARM_RANK.get(best, 0):
+            best = v
+    return best
+
+
 def from_mcap(path: str | Path) -> Timelines:
     """Timelines of an MCAP recording of the nodes (the demo's ``recording.mcap``)."""
     from mcap.reader import make_reader
@@ -144,12 +170,16 @@ def from_mcap(path: str | Path) -> Timelines:
     first_js: float | None = None
     phases: list[tuple[float | None, str]] = []
     states: list[tuple[float | None, str]] = []
+    state: str | None = None
+    warning: bool | None = None
+    ttt: float | None = None
+    monitor = ("tipover/state", "tipover/warning", "tipover/predicted/time_to_tip")
     with p.open("rb") as fh:
         reader = make_reader(fh)
         for schema, channel, message in reader.iter_messages(log_time_order=True):
             topic = channel.topic
             want = (_suffix(topic, "joint_states") or _suffix(topic, "model/phase")
-                    or _suffix(topic, "tipover/state"))
+                    or any(_suffix(topic, m) for m in monitor))
             if not want or schema is None:
                 continue
             msg = store.deserialize_cdr(message.data, schema.name)
@@ -157,10 +187,18 @@ def from_mcap(path: str | Path) -> Timelines:
                 js = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
                 if first_js is None:
                     first_js = js
-            elif _suffix(topic, "model/phase"):
+                continue
+            if _suffix(topic, "model/phase"):
                 phases.append((js, str(msg.data)))
+                continue
+            if _suffix(topic, "tipover/state"):
+                state = str(msg.data)
+            elif _suffix(topic, "tipover/warning"):
+                warning = bool(msg.data)
             else:
-                states.append((js, str(msg.data)))
+                ttt = float(msg.data)
+            if state is not None:  # before the first state: nothing is scored
+                states.append((js, alarm_state(state, warning, ttt)))
     if first_js is None or js is None:
         raise ValueError(f"{p}: no joint_states messages: not a recording of the nodes")
     if not phases:
@@ -174,10 +212,12 @@ def from_mcap(path: str | Path) -> Timelines:
         out: list[tuple[float, str]] = []
         for t, v in seq:
             tt = t0 if t is None else max(t0, min(t, t1))
+            if out and tt <= out[-1][0]:
+                # same stamp (the topics of one sample, in any order): the last one holds
+                tt = out[-1][0]
+                out.pop()
             if out and out[-1][1] == v:
                 continue
-            if out and tt < out[-1][0]:
-                tt = out[-1][0]
             out.append((tt, v))
         return tuple(out)
 
