@@ -1,10 +1,12 @@
 """Cost of scoring: the corpus generator, its labelling, the offline monitor.
 
 Run: ``python benchmarks/bench_scoring.py``. Prints, per step, the wall time and the real-time
-factor (simulated seconds per wall second) where it has one: generating the 60 YAML files of
-the shipped seed, labelling one scenario of each family (the simulator alone), and the
-offline monitor (the monitor core with its 20 Hz look-ahead, 100 Hz samples) on the same
-scenarios. The full corpus costs about 60 times the mean of the last column.
+factor (simulated seconds per wall second) where it has one: generating the 96 YAML files of
+the shipped seed (generator version 4: 60 short scenarios and 36 shift stretches of 3-4.5
+min), labelling one scenario of each family (the simulator alone), and the offline monitor
+(the monitor core with its 20 Hz look-ahead, 100 Hz samples) on the same scenarios. The
+offline monitor dominates: the whole corpus (about 9300 simulated s) costs its simulated
+time divided by the real-time factor of the last column.
 """
 
 import tempfile
@@ -18,14 +20,17 @@ from loglo_ros.model.scenario import load_scenario
 from loglo_ros.scoring.corpus import FAMILIES, generate
 from loglo_ros.scoring.offline import monitor_run
 
+#: The shipped corpus: ``loglo-ros corpus --seed 2026 --count 96``.
+COUNT = 96
+
 
 def main() -> None:
     warm_up()
     t0 = time.perf_counter()
-    entries = generate(2026, 60)
+    entries = generate(2026, COUNT)
     gen = time.perf_counter() - t0
     print(f"{'step':40s} {'wall (s)':>9s} {'sim (s)':>8s} {'x real time':>12s}")
-    print(f"{'generate 60 scenarios (YAML only)':40s} {gen:9.3f} {'-':>8s} {'-':>12s}")
+    print(f"{f'generate {COUNT} scenarios (YAML only)':40s} {gen:9.3f} {'-':>8s} {'-':>12s}")
     firsts = {}
     for e in entries:
         firsts.setdefault(e.family, e)

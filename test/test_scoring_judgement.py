@@ -1,7 +1,8 @@
 """Issue 11's judgement over the shipped corpus, scored offline.
 
-The whole corpus (60 scenarios, minutes of CPU) runs with ``--run-soak``; the default run
-scores the seeded subset that ``test_scoring_live.py`` also runs through the live nodes.
+The whole corpus (96 scenarios, 2.6 h of operation: about half an hour of CPU) runs with
+``--run-soak``; the default run scores the seeded subset that ``test_scoring_live.py`` also
+runs through the live nodes.
 """
 
 import json
@@ -39,3 +40,4 @@ def test_the_seeded_subset_scored_offline_meets_the_judgement():
 def test_the_whole_corpus_scored_offline_meets_the_judgement():
     t = _judge([CORPUS])
     assert t.runs == len(LABELS) and t.false_alarms == 0
+    assert t.stable_hours >= 2.0  # enough stable operation to show <= 1 false alarm per hour
