@@ -273,7 +273,7 @@ class GuardCore:
         cfg = self.config
         # A tip under way (the guard's own machine state says so) is recovered even with the
         # monitor stale: neutral in the middle of a tip is not the safe state (paper case 2,
-        # neutral from a 0.1 deg onset: 18.3 deg; the recovery: 0.13 deg; the monitor is
+        # neutral from a 0.1 deg onset: 18.3 deg; the recovery: 4.1 deg; the monitor is
         # most likely to fall behind exactly then, its look-ahead being busiest in a tip).
         tipping = snap is not None and (self.mode is Mode.RECOVER
                                         or abs(snap.base_tilt) > cfg.tip_tilt)
@@ -347,7 +347,6 @@ class GuardCore:
         if u is None or f is None or u < self.config.utilisation_caution:
             return False, False
         q4, q5, m = snap.boom_angle, snap.stick_angle, snap.payload_mass
-        here = f(m, q4, q5)
         h = UTILISATION_STEP
         out = []
         for i, cmd in enumerate((ub, us)):
@@ -355,7 +354,12 @@ class GuardCore:
                 out.append(False)
                 continue
             d = math.copysign(h, cmd)
-            there = f(m, q4 + d, q5) if i == 0 else f(m, q4, q5 + d)
+            try:
+                here = f(m, q4, q5)
+                there = f(m, q4 + d, q5) if i == 0 else f(m, q4, q5 + d)
+            except ValueError:   # no rated load there: not known to reduce it, stopped
+                out.append(True)
+                continue
             out.append(not there < here)
         return out[0], out[1]
 
