@@ -41,8 +41,9 @@
     # The same for the rear edge (N m), lower than the front's: in this machine a rear tip
     # comes only from the arm's own reaction (a swing-up into the boom's end stop), never
     # from the load going out, and a guard as strict there as at the front slowed a third of
-    # ordinary motions near the boom's upper stop (benchmarks/bench_guard_stable.py). Rule:
-    # finite, >= 0.
+    # ordinary motions near the boom's upper stop (the random lever sequences of
+    # benchmarks/bench_guard_stable.py before it moved to the scoring corpus). Rule: finite,
+    # >= 0.
     margin_slow_rear: 40000.0
     # Rear edge: the stop margin (N m). Rule: finite, >= 0.
     margin_stop_rear: 10000.0

@@ -71,7 +71,8 @@ class GuardConfig:
     this machine a rear tip comes only from the arm's own reaction (a swing-up into the boom's
     end stop: 0.04 deg empty, 0.67 deg in the worst shipped case), never from the load going
     out, and a guard as strict there as at the front slowed a third of ordinary motions
-    near the boom's upper stop (benchmarks/bench_guard_stable.py);
+    near the boom's upper stop (the random lever sequences of bench_guard_stable.py before
+    it moved to the scoring corpus, commit 765156f);
     ``tip_tilt`` rad: |base tilt| above which a tip has started (recovery); a predicted rear
     tip whose peak stays below ``tolerated_tilt`` rad is not counted as a tip (the end-stop
     kick of a full-speed boom swing-up lifts the empty machine by 0.04 deg, docs/model.md:

@@ -339,7 +339,8 @@ GUARD_NODE = Schema("guard_node", (
           "rear tip comes only from the arm's own reaction (a swing-up into the boom's end "
           "stop), never from the load going out, and a guard as strict there as at the "
           "front slowed a third of ordinary motions near the boom's upper stop "
-          "(benchmarks/bench_guard_stable.py)."),
+          "(the random lever sequences of benchmarks/bench_guard_stable.py before it moved to "
+          "the scoring corpus)."),
     Param("margin_stop_rear", 10000.0, "rear edge: the stop margin (N m)", NON_NEGATIVE),
     Param("tip_tilt", 0.001745, "a base tilt beyond +-this (rad, 0.1 deg): a tip has started "
           "(recovery)", POSITIVE),
