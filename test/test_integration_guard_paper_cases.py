@@ -30,12 +30,16 @@ def test_the_guard_keeps_the_live_paper_case_under_half_a_degree(name, tmp_path)
     try:
         res = play(rec, plan(name, speed=SPEED, monitor=LENIENT, guard=True),
                    domain_id=domain, log_dir=tmp_path, timeout=150.0,
-                   on_update=lambda t0: writers.append(rec.count_publishers("/boom/valve_command")))
+                   on_update=lambda t0: writers.append(
+                       (rec.count_publishers("/boom/valve_command"),
+                        rec.count_publishers("/joint_states"))))
     finally:
         rec.destroy_node()
         ros.try_shutdown()
-    # only the guard drives the valves (another session on the same domain id would show here)
-    assert max(writers) == 1, f"{max(writers)} writers on boom/valve_command"
+    # only the guard drives the valves and only our sim_node publishes the machine (another
+    # session's nodes on the same domain id would show here, and its tilt would be recorded)
+    assert max(w[0] for w in writers) == 1, f"{max(writers)} writers on boom/valve_command"
+    assert max(w[1] for w in writers) == 1, f"{max(writers)} writers on joint_states"
     assert res.completed, (tmp_path / "guard_node.log").read_text()[-2000:]
     tilt = np.array([v[0][0] for v in rec.values("/joint_states").v])
     assert tilt.size > 1000
