@@ -41,8 +41,9 @@
     # The same for the rear edge (N m), lower than the front's: in this machine a rear tip
     # comes only from the arm's own reaction (a swing-up into the boom's end stop), never
     # from the load going out, and a guard as strict there as at the front slowed a third of
-    # ordinary motions near the boom's upper stop (benchmarks/bench_guard_stable.py). Rule:
-    # finite, >= 0.
+    # ordinary motions near the boom's upper stop (the random lever sequences of
+    # benchmarks/bench_guard_stable.py before it moved to the scoring corpus). Rule: finite,
+    # >= 0.
     margin_slow_rear: 40000.0
     # Rear edge: the stop margin (N m). Rule: finite, >= 0.
     margin_stop_rear: 10000.0
@@ -69,6 +70,11 @@
     override: false
     # The reduced speed of the override (fraction of the lever). Rule: in [0.01, 0.5].
     override_scale: 0.3
+    # From this load utilisation (payload / rated load, `tipover/load_utilisation`) only the
+    # motions that reduce it pass, as loader-crane limiters do (warning at 90 %; SAE J159:
+    # 92 % +/- 5 %); a utilisation older than monitor_timeout is ignored (the rule is off,
+    # not a fail-closed trigger). Rule: finite, > 0.
+    utilisation_caution: 0.9
     # `/diagnostics` period (s). Rule: finite, > 0.
     diagnostic_period: 1.0
     # `hardware_id` in `/diagnostics`. Rule: not empty.

@@ -131,6 +131,52 @@ def test_a_started_tip_drives_the_recovery_the_prediction_prefers_then_hands_bac
     assert core.counts["recover"] == 1 and core.interventions == 1
 
 
+def test_a_tip_under_way_is_recovered_with_the_monitor_stale_then_neutral_at_rest():
+    peaks = {c: 0.1 for c in RECOVERY_FRONT}
+    peaks[(0.0, -1.0)] = 0.03
+    core = GuardCore(GuardConfig(rest_time=0.5), LinearPredictor(1e6, 0.0, 0.0, peaks))
+    # the monitor is stale but the guard's own machine state shows a tip: recover
+    d = core.step(0.0, (1.0, 0.0), snap(tilt=math.radians(1.0), rate=0.1), False)
+    assert (d.mode, d.boom, d.stick) == (Mode.RECOVER, 0.0, -1.0)
+    assert d.reason.startswith("monitor stale, tip started")
+    d = core.step(0.1, (1.0, 0.0), snap(tilt=0.01, rate=-0.1), False)
+    assert (d.mode, d.boom, d.stick) == (Mode.RECOVER, 0.0, -1.0)
+    assert core.step(0.2, (1.0, 0.0), snap(), False).mode is Mode.RECOVER
+    # at rest with the monitor still stale: neutral, never the operator's lever
+    d = core.step(0.75, (1.0, 0.0), snap(), False)
+    assert (d.mode, d.boom, d.stick) == (Mode.FAIL_CLOSED, 0.0, 0.0)
+    assert core.step(0.8, (1.0, 0.0), snap(), False).mode is Mode.FAIL_CLOSED
+    # a tip under way and the machine state late: the recovery goes on for one horizon
+    core = GuardCore(GuardConfig(horizon=2.0), LinearPredictor(1e6, 0.0, 0.0, peaks))
+    core.step(0.0, (1.0, 0.0), snap(tilt=math.radians(1.0), rate=0.1), True)
+    d = core.step(1.9, (1.0, 0.0), None, False)
+    assert (d.mode, d.boom, d.stick) == (Mode.RECOVER, 0.0, -1.0)
+    assert "no fresh machine state" in d.reason
+    d = core.step(2.1, (1.0, 0.0), None, False)
+    assert (d.mode, d.boom, d.stick) == (Mode.FAIL_CLOSED, 0.0, 0.0)
+    # no tip, the monitor stale: neutral as before; with the override too
+    core = GuardCore(GuardConfig(override=True), LinearPredictor(1e6, 0.0, 0.0, peaks))
+    d = core.step(0.0, (1.0, 0.0), snap(tilt=math.radians(1.0)), False)
+    assert d.mode is Mode.FAIL_CLOSED
+
+
+def test_a_recovery_whose_prediction_freezes_in_both_lift_is_not_chosen():
+    class Freezing(LinearPredictor):
+        def predict(self, snap, commands, horizon):
+            p = super().predict(snap, commands, horizon)
+            p.horizon = horizon
+            # the least peak, but the model froze (both edges lifted) half way
+            p.simulated = horizon / 2 if tuple(commands) == (-1.0, -1.0) else horizon
+            return p
+
+    peaks = {c: 0.1 for c in RECOVERY_FRONT}
+    peaks[(-1.0, -1.0)] = 0.001
+    peaks[(-0.45, -1.0)] = 0.05
+    core = GuardCore(GuardConfig(), Freezing(1e6, 0.0, 0.0, peaks))
+    d = core.step(0.0, (1.0, 0.0), snap(tilt=math.radians(1.0), rate=0.1), True)
+    assert (d.mode, d.boom, d.stick) == (Mode.RECOVER, -0.45, -1.0)
+
+
 def test_rear_tip_recovery_moves_the_load_out_and_down():
     core = GuardCore(GuardConfig(), LinearPredictor(1e6, 0.0, 0.0))
     d = core.step(0.0, (1.0, -1.0), snap(tilt=-math.radians(0.5)), True)
@@ -158,3 +204,67 @@ def test_each_edge_is_judged_against_its_own_margins():
     assert d.mode is Mode.LIMIT and d.boom == pytest.approx(0.25) and d.scaling == 0.5
     with pytest.raises(ValueError, match="margin_slow_rear"):
         GuardConfig(margin_slow_rear=5e3, margin_stop_rear=10e3)
+
+
+# -- load utilisation (issue 13): only the motions that reduce it pass ----------------------
+def usnap(boom=0.5, stick=-1.5, payload=3000.0):
+    return SimpleNamespace(base_tilt=0.0, base_tilt_rate=0.0, boom_angle=boom,
+                           stick_angle=stick, payload_mass=payload)
+
+
+def radius_utilisation(payload, boom, stick):
+    """A hand-made chart: utilisation grows with the stick angle (reach), falls with the boom."""
+    return payload / 3000.0 * (1.0 + 0.5 * (stick + 1.5) - 0.2 * (boom - 0.5))
+
+
+def test_at_caution_only_the_motions_that_reduce_the_utilisation_pass():
+    core = GuardCore(GuardConfig(), LinearPredictor(1e6, 0.0, 0.0),
+                     utilisation_of=radius_utilisation)
+    # stick out (+) raises it, boom up (+) lowers it: the stick is stopped, the boom passes
+    d = core.step(0.0, (0.6, 0.8), usnap(), True, utilisation=0.95)
+    assert (d.mode, d.boom, d.stick, d.scaling) == (Mode.LIMIT, 0.6, 0.0, 0.0)
+    assert "stick stopped" in d.reason and d.intervened
+    # reversed: stick in (-) lowers it and passes, boom down (-) raises it and is stopped
+    d = core.step(0.1, (-0.6, -0.8), usnap(), True, utilisation=0.95)
+    assert (d.mode, d.boom, d.stick) == (Mode.LIMIT, 0.0, -0.8)
+    assert "boom stopped" in d.reason
+
+
+def test_below_caution_or_without_a_utilisation_the_rule_is_off():
+    core = GuardCore(GuardConfig(), LinearPredictor(1e6, 0.0, 0.0),
+                     utilisation_of=radius_utilisation)
+    for u in (0.89, None, math.nan):
+        d = core.step(0.0, (-0.6, 0.8), usnap(), True, utilisation=u)
+        assert (d.mode, d.boom, d.stick) == (Mode.PASS, -0.6, 0.8), u
+    # the caution level is the parameter's
+    core.config = GuardConfig(utilisation_caution=0.8)
+    d = core.step(0.1, (-0.6, 0.8), usnap(), True, utilisation=0.85)
+    assert (d.boom, d.stick) == (0.0, 0.0)
+
+
+def test_the_margin_rule_still_applies_to_what_the_utilisation_lets_through():
+    # boom up lowers the utilisation, but the predicted margin at a full boom lever is low
+    core = GuardCore(GuardConfig(), LinearPredictor(100e3, -40e3, 0.0),
+                     utilisation_of=radius_utilisation)
+    d = core.step(0.0, (1.0, 0.8), usnap(), True, utilisation=0.95)
+    assert d.mode is Mode.LIMIT and d.stick == 0.0
+    assert d.boom == pytest.approx(0.6)      # scaled by the predicted level (60e3 N m)
+
+
+def test_the_real_chart_stops_reaching_out_and_lets_the_load_come_in():
+    from loglo_ros.model.params import load_machine
+    from loglo_ros.nodes.guard_core import chart_utilisation
+    from loglo_ros.paths import default_machine_file
+
+    m = load_machine(default_machine_file())
+    of = chart_utilisation(m, 0.0)
+    q4, q5 = math.radians(20.0), math.radians(-90.0)
+    # the payload that puts this pose at 95 % of its rated load
+    payload = 0.95 / of(1.0, q4, q5)
+    assert of(payload, q4, q5) == pytest.approx(0.95, rel=1e-6)
+    core = GuardCore(GuardConfig(), LinearPredictor(1e6, 0.0, 0.0), utilisation_of=of)
+    s = usnap(q4, q5, payload)
+    d = core.step(0.0, (0.0, 0.7), s, True, utilisation=0.95)   # stick out: reach grows
+    assert (d.boom, d.stick) == (0.0, 0.0)
+    d = core.step(0.1, (0.0, -0.7), s, True, utilisation=0.95)  # stick in: it comes in
+    assert (d.mode, d.boom, d.stick) == (Mode.PASS, 0.0, -0.7)

@@ -339,7 +339,8 @@ GUARD_NODE = Schema("guard_node", (
           "rear tip comes only from the arm's own reaction (a swing-up into the boom's end "
           "stop), never from the load going out, and a guard as strict there as at the "
           "front slowed a third of ordinary motions near the boom's upper stop "
-          "(benchmarks/bench_guard_stable.py)."),
+          "(the random lever sequences of benchmarks/bench_guard_stable.py before it moved to "
+          "the scoring corpus)."),
     Param("margin_stop_rear", 10000.0, "rear edge: the stop margin (N m)", NON_NEGATIVE),
     Param("tip_tilt", 0.001745, "a base tilt beyond +-this (rad, 0.1 deg): a tip has started "
           "(recovery)", POSITIVE),
@@ -363,6 +364,12 @@ GUARD_NODE = Schema("guard_node", (
           "standards allow an override only at reduced speed, logged)."),
     Param("override_scale", 0.3, "the reduced speed of the override (fraction of the lever)",
           within(0.01, 0.5)),
+    Param("utilisation_caution", 0.9, "from this `tipover/load_utilisation` only the motions "
+          "that reduce it pass", POSITIVE,
+          note="From this load utilisation (payload / rated load, `tipover/load_utilisation`) "
+          "only the motions that reduce it pass, as loader-crane limiters do (warning at "
+          "90 %; SAE J159: 92 % +/- 5 %); a utilisation older than monitor_timeout is "
+          "ignored (the rule is off, not a fail-closed trigger)."),
     Param("diagnostic_period", 1.0, "`/diagnostics` period (s)", POSITIVE),
     Param("hardware_id", "cat215b", "`hardware_id` in `/diagnostics`", NON_EMPTY),
 ))
