@@ -112,3 +112,17 @@ def test_a_stale_stretch_inside_the_alarm_keeps_its_lead_as_the_scorer_does():
     warnings = [(0.0, False), (6.0, True), (13.05, False)]
     (ev,) = tip_report(states, warnings, PHASES, TILTS)["events"]
     assert ev["lead_time_s"] == pytest.approx(3.0) and ev["first_alert_t"] == pytest.approx(5.0)
+
+
+def test_a_sample_stamped_out_of_order_is_dropped_not_fatal():
+    # a recording with one joint state (and one state) stamped at 0 of the epoch, long
+    # before the run's time base: the report reads on, as if the samples were not there
+    bad = (-1.8e9, 0.0, 0.0)
+    tilts = TILTS[:500] + [bad] + TILTS[500:]
+    states = [(0.0, "stable"), (5.0, "caution"), (-1.8e9, "stale"), (6.0, "warning"),
+              (8.05, "tipping_front"), (13.05, "stable")]
+    warnings = [(0.0, False), (6.0, True), (float("nan"), False), (13.05, False)]
+    phases = PHASES[:2] + [(-1.8e9, "stable")] + PHASES[2:]
+    (ev,) = tip_report(states, warnings, phases, tilts)["events"]
+    assert ev["lead_time_s"] == pytest.approx(3.0) and ev["rest_t"] == pytest.approx(12.0)
+    assert ev["warning_held"]

@@ -51,6 +51,20 @@ def changes(series: Sequence[tuple[float, Any]]) -> list[tuple[float, Any]]:
     return out
 
 
+def ordered(series: Sequence[tuple[Any, ...]]) -> list[tuple[Any, ...]]:
+    """``series`` without the samples whose time is not finite or goes back.
+
+    A recording may hold a message stamped out of order (a publisher's zero stamp at start,
+    a restart): the judgement reads the run on one forward time base, as the monitor does
+    (its ``StampOrder``), and drops such a sample rather than fail on it.
+    """
+    out: list[tuple[Any, ...]] = []
+    for s in series:
+        if math.isfinite(s[0]) and (not out or s[0] >= out[-1][0]):
+            out.append(s)
+    return out
+
+
 def _value_at(ch: Sequence[tuple[float, Any]], t: float, default: Any) -> Any:
     """The value of the step function ``ch`` (changes, sorted by time) at ``t``."""
     i = bisect.bisect_right([c[0] for c in ch], t) - 1
@@ -71,7 +85,8 @@ def tip_events(phases: Sequence[tuple[float, str]],
     the run ended before that rest had lasted ``clear_after``), ``peak_tilt_deg``,
     ``left_rest_band``.
     """
-    ph = changes(phases)
+    ph = changes(ordered(phases))
+    tilts = ordered(tilts)
     settled = changes([(t, abs(tilt) < rest_tilt and abs(rate) < rest_rate)
                        for t, tilt, rate in tilts])
     t_end = max([t for t, _, _ in tilts[-1:]] + [t for t, _ in ph[-1:]], default=0.0)
@@ -102,8 +117,9 @@ def tip_report(states: Sequence[tuple[float, str]], warnings: Sequence[tuple[flo
     "events": [...], "lead_time_s": lead of the first event that left the at-rest band
     (None without one)}``.
     """
-    st = changes([(t, v) for t, v in states if math.isfinite(t)])
-    wn = changes([(t, bool(v)) for t, v in warnings if math.isfinite(t)])
+    st = changes(ordered(states))
+    wn = changes([(t, bool(v)) for t, v in ordered(warnings)])
+    tilts = ordered(tilts)
     # transitions: after the first value, and not the start-up (stale until the first sample)
     k = 0
     while k < len(st) - 1 and st[k][1] == "stale":
