@@ -79,6 +79,21 @@
     # teleop re-publishes at 20 Hz, the scenario player at 100 Hz: 0.5 s is 10 teleop
     # periods. Rule: finite, > 0.
     command_timeout: 0.5
+    # Caution when tipover/load_utilisation (the payload over the ISO 10567 rated load of
+    # the machine file's chart at the present load point) reaches this fraction. 0.9:
+    # loader-crane limiters warn at 90 % (issue 13; SAE J159 warns at 92 % +/- 5 %). At most
+    # utilisation_warning. Rule: finite, > 0.
+    utilisation_caution: 0.9
+    # Warning (and tipover/warning) when the load utilisation reaches this fraction of the
+    # rated load: 1.0, where a crane limiter stops. Raised through the same latch as a
+    # margin (min_on_time); it never clears a tip. Rule: finite, > 0.
+    utilisation_warning: 1.0
+    # Until a payload_mass message arrives, the margins, the look-ahead and the utilisation
+    # use the payload estimated from the boom pressures and the pose
+    # (loglo_ros.capacity.payload.PayloadTracker; the last valid estimate is held), else
+    # initial_payload_mass. An announced payload_mass always wins. tipover/estimated_payload
+    # is published whenever the estimate is valid.
+    estimate_payload: true
     # A measured |base_tilt| above this (rad) counts as tipping (0.5 deg, assumption: above
     # an inclinometer's noise, far below the paper's 6 deg recovery). Rule: finite, >= 0.
     tilt_deadband: 0.0087

@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from . import topics as tp
+from .monitor_capacity import CapacityWatch
 from .tip_state import MonitorState, TipStateConfig, TipStateMachine
 
 #: Rejection kinds, in the order they are checked; counted per kind in diagnostics.
@@ -405,6 +406,10 @@ class MonitorConfig:
     look-ahead off) and ``horizon``: the look-ahead; ``command_timeout``: once a valve
     command has been heard, none valid for this long (monotonic s) makes the inputs stale
     (not after a neutral one: silence is what the valve's deadman holds then).
+    ``utilisation_caution`` / ``utilisation_warning``: the load utilisation (fractions of
+    the rated load) that raises ``caution`` / ``warning``; ``estimate_payload``: without an
+    announced payload_mass, use the payload estimated from the boom pressures
+    (:mod:`~loglo_ros.nodes.monitor_capacity`).
     """
 
     boom_joint: str = "boom"
@@ -428,6 +433,9 @@ class MonitorConfig:
     predict_rate_hz: float = 20.0
     horizon: float = 2.0
     command_timeout: float = 0.5
+    utilisation_caution: float = 0.9
+    utilisation_warning: float = 1.0
+    estimate_payload: bool = True
 
     def check(self) -> None:
         """Raise ValueError naming the first bad setting."""
@@ -451,6 +459,9 @@ class MonitorConfig:
                      "predict_rate_hz"):
             if getattr(self, name) < 0.0:
                 raise ValueError(f"{name} must be >= 0, got {getattr(self, name)}")
+        from .monitor_capacity import check_utilisation_levels
+
+        check_utilisation_levels(self.utilisation_caution, self.utilisation_warning)
 
     def tip_config(self) -> TipStateConfig:
         """The latch's settings."""
@@ -484,6 +495,13 @@ class Output:
     tilt_rate: float = 0.0
     rates: tuple[float, float] = (0.0, 0.0)
     angles: tuple[float, float] = (0.0, 0.0)
+    #: payload over the rated load at the load point (None: not rated this sample)
+    load_utilisation: float | None = None
+    #: the payload estimate of this sample (kg) when the tracker vouched for it, else None
+    estimated_payload: float | None = None
+    #: the payload the margins used (kg) and where it came from (PAYLOAD_SOURCES)
+    payload_mass: float = 0.0
+    payload_source: str = "initial"
 
 
 class MonitorPipeline:
@@ -499,9 +517,12 @@ class MonitorPipeline:
     Args:
         machine: a :class:`loglo_ros.model.params.Machine`.
         cfg: the settings.
+        weighing: the payload estimate's assumptions
+            (:class:`~loglo_ros.capacity.payload.WeighingParams`; None: the defaults).
     """
 
-    def __init__(self, machine: Any, cfg: MonitorConfig, *, lookahead: Any = "local") -> None:
+    def __init__(self, machine: Any, cfg: MonitorConfig, *, lookahead: Any = "local",
+                 weighing: Any = None) -> None:
         from ..model.monitor import make_plant
         from .filters import PolynomialDifferentiator
         from .tip_state import MedianWindow, MinWindow
@@ -532,6 +553,14 @@ class MonitorPipeline:
         self.commands: dict[str, float | None] = {c: None for c in CIRCUITS}
         self.drops = DropLog()
         self.payload_mass = cfg.payload_mass
+        #: the last payload_mass message (kg), None until one arrived
+        self.announced_payload: float | None = None
+        self.payload_source = "initial"
+        self.capacity = CapacityWatch(machine, slope=cfg.slope,
+                                      caution=cfg.utilisation_caution,
+                                      warning=cfg.utilisation_warning,
+                                      estimate_payload=cfg.estimate_payload,
+                                      weighing=weighing)
         self.tilt: float | None = None
         self.last: Output | None = None
         self.samples = 0
@@ -555,6 +584,8 @@ class MonitorPipeline:
         self.prediction_error = ""
         self._decision: Any = None
         self._last_prediction_t: float | None = None
+        #: the newest utilisation level ("ok", "caution", "warning"), held when not rated
+        self.utilisation_level = "ok"
 
     @property
     def state(self) -> MonitorState:
@@ -611,6 +642,9 @@ class MonitorPipeline:
         if cfg.margin_window != old.margin_window:
             self.med_front = MedianWindow(cfg.margin_window)
             self.med_rear = MedianWindow(cfg.margin_window)
+        self.capacity.reconfigure(slope=cfg.slope, caution=cfg.utilisation_caution,
+                                  warning=cfg.utilisation_warning,
+                                  estimate_payload=cfg.estimate_payload)
 
     # -- inputs ---------------------------------------------------------------------------
     def on_tilt_value(self, value: Any, mono: float) -> Rejection | None:
@@ -639,7 +673,8 @@ class MonitorPipeline:
         if v < 0.0 or v > MAX_PAYLOAD:
             return Rejection("out_of_range", "data",
                              f"payload mass {v:g} kg outside [0, {MAX_PAYLOAD:g}] kg")
-        self.payload_mass = v
+        self.payload_mass = self.announced_payload = v
+        self.payload_source = "announced"
         return None
 
     def on_command(self, circuit: str, value: Any, mono: float) -> Rejection | None:
@@ -709,10 +744,34 @@ class MonitorPipeline:
             v4, v5 = float(d.rate[0]), float(d.rate[1])
             a4, a5 = float(d.acc[0]), float(d.acc[1])
         tilt = self.tilt if self.tilt is not None else 0.0
+        est = self._weigh(s.t, s.boom_angle, s.stick_angle, v4, v5, tilt, mono)
         out = self._assess(s.t, s.boom_angle, s.stick_angle, v4, v5, a4, a5, tilt, mono)
         if isinstance(out, Rejection):
             self.joint_watch.last, self.tilt_watch.last, self.tilt = before
+            return out
+        if est is not None and est.valid:
+            out = dataclasses.replace(out, estimated_payload=max(est.mass, 0.0))
+            self.last = out
         return out
+
+    def _weigh(self, t: float, q4: float, q5: float, v4: float, v5: float, tilt: float,
+               mono: float) -> Any:
+        """Feed the payload estimate and choose the payload in use (:attr:`payload_mass`).
+
+        The pressures count when they arrived within ``stale_timeout`` of ``mono``; the base
+        is at rest for the weighing while |tilt| is below the latch's ``rest_tilt`` and no
+        tip is latched.
+        """
+        fresh = (self.pressures is not None and self.pressures_mono is not None
+                 and mono - self.pressures_mono <= self.cfg.stale_timeout)
+        rest_tilt = self.tips.cfg.rest_tilt
+        resting = abs(tilt) < rest_tilt and not self.tips.latched
+        # the tracker takes any non-zero tilt as "base not at rest"
+        base = 0.0 if resting else (tilt if tilt != 0.0 else rest_tilt)
+        est = self.capacity.weigh(t, q4, q5, v4, v5, base, self.pressures if fresh else None)
+        self.payload_mass, self.payload_source = self.capacity.payload(
+            self.announced_payload, self.cfg.payload_mass)
+        return est
 
     def _finite_assessment(self, a: Any) -> bool:
         return all(math.isfinite(v) for v in (
@@ -745,6 +804,11 @@ class MonitorPipeline:
                    or self.min_rear.update(t, dec_rear)
                    < self.cfg.warning_margin_rear + self.cfg.caution_band
                    or self.forecast_caution)
+        # the load utilisation raises caution / warning as a margin does (same latch)
+        u = self.capacity.utilisation(self.payload_mass, q4, q5)
+        self.utilisation_level = u.level if u is not None else self.utilisation_level
+        caution = caution or self.utilisation_level != "ok"
+        margin_warning = margin_warning or self.utilisation_level == "warning"
         decision = Decision(t=t, tilt=tilt, tilt_rate=tilt_rate, front_margin=dec_front,
                             rear_margin=dec_rear, margin_warning=margin_warning,
                             caution=caution, overturned=self._overturned(tilt, q4, q5))
@@ -762,7 +826,9 @@ class MonitorPipeline:
             self.min_rear.reset()
         out = Output(t, front, rear, a, tilt, (a4, a5), self.warning, self.state, changed,
                      decision_front=dec_front, decision_rear=dec_rear, tilt_rate=tilt_rate,
-                     rates=(v4, v5), angles=(q4, q5))
+                     rates=(v4, v5), angles=(q4, q5),
+                     load_utilisation=u.value if u is not None else None,
+                     payload_mass=self.payload_mass, payload_source=self.payload_source)
         self.last = out
         return out
 

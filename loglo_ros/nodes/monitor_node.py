@@ -16,6 +16,13 @@ differentiation on the header stamps (:mod:`loglo_ros.nodes.filters`), evaluates
 - ``tipover/predicted/time_to_tip|edge|peak_tilt``: the look-ahead (a worker process,
   :mod:`loglo_ros.nodes.lookahead_worker`) from the valve commands ``boom|stick/valve_command``
   held as last seen and, where published, ``hydraulics/pressures``;
+- ``tipover/load_utilisation``: payload / ISO 10567 rated load at the present load point
+  (the machine file's chart, computed once at start-up); ``utilisation_caution`` /
+  ``utilisation_warning`` raise caution / warning through the latch
+  (:mod:`loglo_ros.nodes.monitor_capacity`);
+- ``tipover/estimated_payload`` (kg): the payload weighed from ``hydraulics/pressures`` and
+  the pose, while valid; without a ``payload_mass`` message the held estimate is the payload
+  in use (``estimate_payload``);
 - ``/diagnostics`` every ``diagnostic_period`` s and at once on a state change;
 - ``tipover/markers`` at ``marker_rate_hz``: centre of gravity, support edges, net force.
 
@@ -43,7 +50,12 @@ from .diagnostics import StatusWrapper, Updater, to_msg
 from .lookahead_worker import LookAheadWorker
 from .monitor_core import MonitorConfig, MonitorPipeline, Output, Rejection
 from .monitor_markers import marker_geometry, to_marker_array
-from .monitor_status import caution_reason, fill_status
+from .monitor_status import (
+    caution_reason,
+    fill_capacity_status,
+    fill_payload_status,
+    fill_status,
+)
 from .node_params import MONITOR_NODE
 from .node_support import run_node
 from .schema import Values
@@ -111,6 +123,8 @@ class MonitorNode(ros.Node):
         self.pub_ttt = pub(f64, tp.PREDICTED_TIME_TO_TIP)
         self.pub_edge = pub(std_msgs.msg.String, tp.PREDICTED_EDGE)
         self.pub_peak = pub(f64, tp.PREDICTED_PEAK_TILT)
+        self.pub_util = pub(f64, tp.LOAD_UTILISATION)
+        self.pub_est = pub(f64, tp.ESTIMATED_PAYLOAD)
         # The high-rate inputs: the sensor-data profile (best effort, so any writer matches)
         # with a deeper reader queue, so a monitor descheduled for a few milliseconds still
         # gets every sample of a 1 kHz stream (each is assessed on its own stamp).
@@ -138,6 +152,8 @@ class MonitorNode(ros.Node):
         self.updater = Updater(self.get_name(), self._publish_diagnostics,
                                period=v.diagnostic_period, hardware_id=v.hardware_id)
         self.updater.add("tip-over", self._diagnose)
+        self.updater.add("load utilisation", lambda stat: fill_capacity_status(stat, self.pipe))
+        self.updater.add("payload estimate", lambda stat: fill_payload_status(stat, self.pipe))
         self._publish_latched()
         self.create_timer(1.0 / v.expected_rate_hz, self._on_watch)
         self.create_timer(1.0 / v.marker_rate_hz, self._publish_markers)
@@ -291,6 +307,10 @@ class MonitorNode(ros.Node):
         self.pub_esr.publish(f64(data=a.energy_stability_rear))
         self.pub_faf.publish(f64(data=a.force_angle_front))
         self.pub_far.publish(f64(data=a.force_angle_rear))
+        if out.load_utilisation is not None:
+            self.pub_util.publish(f64(data=out.load_utilisation))
+        if out.estimated_payload is not None:
+            self.pub_est.publish(f64(data=out.estimated_payload))
         if out.changed:
             self.get_logger().info(f"state {out.state.value}, warning {out.warning} "
                                    f"(t = {out.t:.3f} s, M_f = {out.front_margin:.0f} N m, "

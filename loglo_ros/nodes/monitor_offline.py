@@ -35,14 +35,17 @@ def joint_state(t: float, tilt: float, q4: float, q5: float, v4: float, v5: floa
 
 def replay(machine: Any, columns: Mapping[str, Sequence[float]], *,
            cfg: MonitorConfig | None = None, pipeline: MonitorPipeline | None = None,
-           commands: bool = True, pressures: bool = True,
+           commands: bool = True, pressures: bool = True, announce_payload: bool = True,
            forecasts: list[Any] | None = None) -> list[Output]:
     """Run the monitor over ``columns``; one :class:`Output` per accepted sample.
 
     ``columns`` needs ``t``, ``base_tilt``, ``boom_angle``, ``stick_angle``, ``boom_rate``,
     ``stick_rate``; ``boom_command``/``stick_command`` are fed when present (and
     ``commands``), the four line pressures ``boom_p_in`` ... ``stick_p_out`` when present
-    (and ``pressures``), ``payload_mass`` when it changes. ``cfg`` defaults to the monitor's
+    (and ``pressures``), ``payload_mass`` when it changes (and ``announce_payload``; without
+    it the monitor weighs the load from the pressures, as on a machine that announces none:
+    each :class:`Output` carries ``load_utilisation``, ``estimated_payload`` and the
+    ``payload_mass`` it used). ``cfg`` defaults to the monitor's
     defaults with the tilt read from the joint states and the first sample's payload. The
     look-ahead runs after each sample when due (:meth:`MonitorPipeline.predict`); each new
     forecast is appended to ``forecasts`` when a list is given.
@@ -58,7 +61,7 @@ def replay(machine: Any, columns: Mapping[str, Sequence[float]], *,
     payload = None
     for i in range(n):
         t = float(cols["t"][i])
-        if "payload_mass" in cols:
+        if announce_payload and "payload_mass" in cols:
             m = float(cols["payload_mass"][i])
             if m != payload:
                 pipeline.on_payload(m)

@@ -45,14 +45,33 @@ ASSESSMENT_VALUES = ("energy_stability_front", "energy_stability_rear", "force_a
 MARGIN_CAUTION = "a margin near its warning level"
 
 
+#: Diagnostic level of each load-utilisation level.
+UTILISATION_LEVEL = {"ok": Level.OK, "caution": Level.WARN, "warning": Level.ERROR}
+
+
+def utilisation_reason(pipe: Any) -> str:
+    """``load utilisation 0.93 of the rated load 4100 kg`` (the newest rating), or ""."""
+    u = getattr(pipe.capacity, "last", None)
+    if u is None:
+        return ""
+    return (f"load utilisation {u.value:.2f} of the rated load {u.rated_load:.0f} kg "
+            f"({u.limit} limits) at {u.radius:.2f} m / {u.height:.2f} m")
+
+
 def caution_reason(pipe: Any) -> str:
-    """Why ``pipe`` is (or would be) in caution: a predicted tip, or a margin near its level."""
+    """Why ``pipe`` is (or would be) in caution.
+
+    A predicted tip, the load utilisation at or above its caution level, or a margin near
+    its level.
+    """
     f = pipe.forecast
     if f is not None and pipe.forecast_caution:
         return (f"a tip over the {f.edge} edge predicted in {f.time_to_tip:.2f} s "
                 f"with the valve commands held")
     if pipe.forecast_caution:
         return "a tip predicted (the look-ahead cannot start from the present state)"
+    if getattr(pipe, "utilisation_level", "ok") != "ok":
+        return utilisation_reason(pipe)
     return MARGIN_CAUTION
 
 
@@ -83,7 +102,11 @@ def fill_status(stat: StatusWrapper, pipe: Any, mono: float, *, reported_drops: 
     state = pipe.state
     cfg = pipe.cfg
     stale = pipe.stale_inputs(mono)
-    stat.summary(LEVEL[state], state_message(state, stale, caution=caution_reason(pipe)))
+    msg = state_message(state, stale, caution=caution_reason(pipe))
+    if (state is MonitorState.WARNING and pipe.utilisation_level == "warning"
+            and not pipe.latch.raised):
+        msg = f"load above its warning level: {utilisation_reason(pipe)}"
+    stat.summary(LEVEL[state], msg)
     total = pipe.drops.total
     if total > reported_drops:
         kinds = ", ".join(f"{k} {n}" for k, n in sorted(pipe.drops.counts.items()))
@@ -111,6 +134,7 @@ def fill_status(stat: StatusWrapper, pipe: Any, mono: float, *, reported_drops: 
     for name in ("warning_margin_front", "warning_margin_rear"):
         stat.add(name, getattr(cfg, name))
     stat.add("payload_mass", pipe.payload_mass)
+    stat.add("payload_source", pipe.payload_source)
     stat.add("tilt_source", cfg.tilt_source)
     stat.add("samples", pipe.samples)
     stat.add("dropped", total)
@@ -144,3 +168,71 @@ def _add_look_ahead(stat: StatusWrapper, pipe: Any, worker: Any) -> None:
         stat.add("predicted_pressures", "measured" if f.pressures_measured else "estimated")
     stat.add("valve_commands", ",".join(
         "-" if pipe.commands[c] is None else f"{pipe.commands[c]:g}" for c in ("boom", "stick")))
+
+
+def fill_capacity_status(stat: StatusWrapper, pipe: Any) -> None:
+    """The ``load utilisation`` status: OK / WARN at caution / ERROR at warning, and values.
+
+    Values: ``load_utilisation``, ``rated_load`` (kg), ``limit`` (tipping or hydraulic),
+    ``radius`` and ``height`` (m, the load point), ``interpolated`` (false where the rated
+    load was computed at the pose), the payload in use and its source, the two levels.
+    """
+    cap = pipe.capacity
+    u = cap.last
+    cfg = pipe.cfg
+    if u is None:
+        why = f": {cap.failure}" if cap.failure else ""
+        stat.summary(Level.OK if pipe.last is None else Level.WARN,
+                     f"no load utilisation yet{why}" if pipe.last is None
+                     else f"load not rated at this pose{why}")
+    else:
+        text = {"ok": "load within its rating", "caution": "load near its rating",
+                "warning": "load above its rating"}[u.level]
+        stat.summary(UTILISATION_LEVEL[u.level], f"{text}: {utilisation_reason(pipe)}")
+        stat.add("load_utilisation", u.value)
+        stat.add("rated_load", u.rated_load)
+        stat.add("limit", u.limit)
+        stat.add("radius", u.radius)
+        stat.add("height", u.height)
+        stat.add("interpolated", u.interpolated)
+    stat.add("level", pipe.utilisation_level)
+    stat.add("payload_mass", pipe.payload_mass)
+    stat.add("payload_source", pipe.payload_source)
+    stat.add("utilisation_caution", cfg.utilisation_caution)
+    stat.add("utilisation_warning", cfg.utilisation_warning)
+    stat.add("rating_failures", cap.failures)
+
+
+def fill_payload_status(stat: StatusWrapper, pipe: Any) -> None:
+    """The ``payload estimate`` status: the newest estimate, its sigma and reason, the held one.
+
+    OK while the newest estimate is valid or an announced payload is in use; WARN when the
+    estimate is in use but not valid now (the held value is used); OK with "no pressures"
+    without ``hydraulics/pressures``.
+    """
+    cap = pipe.capacity
+    est = cap.estimate
+    held = cap.held
+    src = pipe.payload_source
+    if est is None:
+        stat.summary(Level.OK, "no estimate: no fresh hydraulics/pressures"
+                     if cap.tracker is not None else "no estimate: machine has no hydraulics")
+    elif est.valid:
+        stat.summary(Level.OK, f"estimated {max(est.mass, 0.0):.0f} kg +- {est.sigma:.0f} kg")
+    elif src == "estimated" and held is not None:
+        stat.summary(Level.WARN, f"holding {held.mass:.0f} kg (estimate not valid: "
+                                 f"{est.reason})")
+    else:
+        stat.summary(Level.OK, f"estimate not valid: {est.reason}")
+    if est is not None:
+        stat.add("estimate", est.mass)
+        stat.add("sigma", est.sigma)
+        stat.add("valid", est.valid)
+        stat.add("reason", est.reason)
+    if held is not None:
+        stat.add("held_estimate", held.mass)
+        stat.add("held_sigma", held.sigma)
+        stat.add("held_stamp", held.t)
+    stat.add("payload_mass", pipe.payload_mass)
+    stat.add("payload_source", src)
+    stat.add("estimate_payload", pipe.cfg.estimate_payload)

@@ -193,6 +193,24 @@ MONITOR_NODE = Schema("monitor_node", (
           "hold a command nobody is sending; after a neutral one the valve's deadman holds "
           "neutral anyway). The teleop re-publishes at 20 Hz, the scenario player at 100 Hz: "
           "0.5 s is 10 teleop periods."),
+    Param("utilisation_caution", 0.9, "`caution` when the load utilisation (payload / rated "
+          "load) reaches this", POSITIVE,
+          note="caution when tipover/load_utilisation (the payload over the ISO 10567 rated "
+          "load of the machine file's chart at the present load point) reaches this "
+          "fraction. 0.9: loader-crane limiters warn at 90 % (issue 13; SAE J159 warns at "
+          "92 % +/- 5 %). At most utilisation_warning."),
+    Param("utilisation_warning", 1.0, "`warning` when the load utilisation reaches this",
+          POSITIVE,
+          note="warning (and tipover/warning) when the load utilisation reaches this fraction "
+          "of the rated load: 1.0, where a crane limiter stops. Raised through the same latch "
+          "as a margin (min_on_time); it never clears a tip."),
+    Param("estimate_payload", True, "without a `payload_mass` message, use the payload "
+          "estimated from `hydraulics/pressures`",
+          note="Until a payload_mass message arrives, the margins, the look-ahead and the "
+          "utilisation use the payload estimated from the boom pressures and the pose "
+          "(loglo_ros.capacity.payload.PayloadTracker; the last valid estimate is held), "
+          "else initial_payload_mass. An announced payload_mass always wins. "
+          "tipover/estimated_payload is published whenever the estimate is valid."),
     Param("tilt_deadband", 0.0087, "a measured tilt above this (rad) counts as tipping",
           NON_NEGATIVE,
           note="A measured |base_tilt| above this (rad) counts as tipping (0.5 deg, "

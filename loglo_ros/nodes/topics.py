@@ -87,6 +87,8 @@ MARKERS = "tipover/markers"
 PREDICTED_TIME_TO_TIP = "tipover/predicted/time_to_tip"
 PREDICTED_EDGE = "tipover/predicted/edge"
 PREDICTED_PEAK_TILT = "tipover/predicted/peak_tilt"
+LOAD_UTILISATION = "tipover/load_utilisation"
+ESTIMATED_PAYLOAD = "tipover/estimated_payload"
 DIAGNOSTICS = "/diagnostics"
 OPERATOR_BOOM_COMMAND = "operator/boom/valve_command"
 OPERATOR_STICK_COMMAND = "operator/stick/valve_command"
@@ -173,6 +175,12 @@ TOPICS: tuple[Topic, ...] = (
           "look-ahead: the edge of that tip: front, rear or none"),
     Topic(PREDICTED_PEAK_TILT, "std_msgs/msg/Float64", QosKind.SENSOR, (MONITOR,), (),
           "look-ahead: the largest base tilt (rad, > 0 forward) within the horizon"),
+    Topic(LOAD_UTILISATION, "std_msgs/msg/Float64", QosKind.SENSOR, (MONITOR,), (GUARD,),
+          "payload / ISO 10567 rated load at the present load point (machine file's chart); "
+          ">= utilisation_caution raises caution, >= utilisation_warning warning"),
+    Topic(ESTIMATED_PAYLOAD, "std_msgs/msg/Float64", QosKind.SENSOR, (MONITOR,), (),
+          "payload (kg) weighed from the boom pressures and the pose, while the estimate is "
+          "valid"),
     Topic(MARKERS, "visualization_msgs/msg/MarkerArray", QosKind.COMMAND, (MONITOR,), (RVIZ,),
           "centre of gravity, net force, support edges for RViz"),
     Topic(DIAGNOSTICS, "diagnostic_msgs/msg/DiagnosticArray", QosKind.COMMAND,
