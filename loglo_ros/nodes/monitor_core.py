@@ -769,8 +769,10 @@ class MonitorPipeline:
         # the tracker takes any non-zero tilt as "base not at rest"
         base = 0.0 if resting else (tilt if tilt != 0.0 else rest_tilt)
         est = self.capacity.weigh(t, q4, q5, v4, v5, base, self.pressures if fresh else None)
-        self.payload_mass, self.payload_source = self.capacity.payload(
-            self.announced_payload, self.cfg.payload_mass)
+        if self.payload_source != "announced":
+            mass, src = self.capacity.payload(self.announced_payload, self.cfg.payload_mass)
+            if src == "estimated" or self.payload_source == "estimated":
+                self.payload_mass, self.payload_source = mass, src
         return est
 
     def _finite_assessment(self, a: Any) -> bool:
