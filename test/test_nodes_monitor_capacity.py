@@ -12,7 +12,7 @@ from loglo_ros.capacity.utilisation import chart_for
 from loglo_ros.nodes.diagnostics import Level, StatusWrapper
 from loglo_ros.nodes.monitor_core import MonitorConfig, MonitorPipeline, Rejection
 from loglo_ros.nodes.monitor_offline import joint_state, replay
-from loglo_ros.nodes.monitor_status import fill_capacity_status, fill_payload_status
+from loglo_ros.nodes.monitor_status import fill_payload_status, fill_status
 from loglo_ros.nodes.tip_state import MonitorState
 
 
@@ -195,25 +195,23 @@ def test_without_pressures_there_is_no_estimate_and_the_initial_payload_stays(ma
 def test_diagnostics_report_utilisation_levels_and_the_estimate(machine):
     pose = folded_pose(machine, 6.0, 1.0)
     rated = capacity_at(machine, pose).rated_load
-    for frac, level, word in ((0.5, Level.OK, "within"), (0.92, Level.WARN, "near"),
-                              (1.05, Level.ERROR, "above")):
+    for frac, level, word in ((0.5, Level.OK, "stable"), (0.92, Level.WARN, "near its rating"),
+                              (1.05, Level.ERROR, "above its rating")):
         p, _ = _static_pipeline(machine, pose, [frac * rated] * 3)
-        stat = StatusWrapper(name="monitor_node: load utilisation")
-        fill_capacity_status(stat, p)
-        assert stat.level == level and word in stat.message
+        stat = StatusWrapper(name="monitor_node: tip-over")
+        fill_status(stat, p, 1.0, reported_drops=0)
+        assert stat.level == level and word in stat.message, stat.message
         assert float(stat.value("load_utilisation")) == pytest.approx(frac, rel=0.03)
         assert float(stat.value("rated_load")) == pytest.approx(rated, rel=0.03)
         assert stat.value("limit") == "tipping"
         assert float(stat.value("radius")) == pytest.approx(6.0, abs=1e-6)
         assert float(stat.value("height")) == pytest.approx(1.0, abs=1e-6)
-    stat = StatusWrapper(name="monitor_node: payload estimate")
-    fill_payload_status(stat, p)
-    assert stat.level == Level.OK and "no fresh hydraulics/pressures" in stat.message
+        assert stat.value("estimate_reason") == "no fresh hydraulics/pressures"
     res = _held_run(machine, folded_pose(machine, 5.0, 1.0), [], m0=1500.0, duration=1.0)
     p = MonitorPipeline(machine, MonitorConfig(tilt_source="joint_states", predict_rate_hz=0.0))
     replay(machine, res, pipeline=p, announce_payload=False)
-    stat = StatusWrapper(name="monitor_node: payload estimate")
+    stat = StatusWrapper(name="monitor_node: tip-over")
     fill_payload_status(stat, p)
-    assert stat.level == Level.OK and stat.value("valid") == "true"
-    assert abs(float(stat.value("estimate")) - 1500.0) <= 100.0
-    assert 0.0 < float(stat.value("sigma")) < 100.0 and stat.value("reason") == ""
+    assert stat.value("estimate_valid") == "true" and stat.value("estimate_reason") == ""
+    assert abs(float(stat.value("estimated_payload")) - 1500.0) <= 100.0
+    assert 0.0 < float(stat.value("estimate_sigma")) < 100.0

@@ -50,12 +50,7 @@ from .diagnostics import StatusWrapper, Updater, to_msg
 from .lookahead_worker import LookAheadWorker
 from .monitor_core import MonitorConfig, MonitorPipeline, Output, Rejection
 from .monitor_markers import marker_geometry, to_marker_array
-from .monitor_status import (
-    caution_reason,
-    fill_capacity_status,
-    fill_payload_status,
-    fill_status,
-)
+from .monitor_status import caution_reason, fill_status
 from .node_params import MONITOR_NODE
 from .node_support import run_node
 from .schema import Values
@@ -152,8 +147,6 @@ class MonitorNode(ros.Node):
         self.updater = Updater(self.get_name(), self._publish_diagnostics,
                                period=v.diagnostic_period, hardware_id=v.hardware_id)
         self.updater.add("tip-over", self._diagnose)
-        self.updater.add("load utilisation", lambda stat: fill_capacity_status(stat, self.pipe))
-        self.updater.add("payload estimate", lambda stat: fill_payload_status(stat, self.pipe))
         self._publish_latched()
         self.create_timer(1.0 / v.expected_rate_hz, self._on_watch)
         self.create_timer(1.0 / v.marker_rate_hz, self._publish_markers)

@@ -143,6 +143,8 @@ def fill_status(stat: StatusWrapper, pipe: Any, mono: float, *, reported_drops: 
     stat.add("stale_inputs", ",".join(stale))
     stat.add("stale_episodes", pipe.stale_episodes)
     stat.add("ignored_joints", ",".join(sorted(pipe.unknown_names)))
+    fill_capacity_status(stat, pipe)
+    fill_payload_status(stat, pipe)
     return total
 
 
@@ -171,68 +173,60 @@ def _add_look_ahead(stat: StatusWrapper, pipe: Any, worker: Any) -> None:
 
 
 def fill_capacity_status(stat: StatusWrapper, pipe: Any) -> None:
-    """The ``load utilisation`` status: OK / WARN at caution / ERROR at warning, and values.
+    """Add the load utilisation to the monitor's status (OK / WARN at caution / ERROR at warning).
 
-    Values: ``load_utilisation``, ``rated_load`` (kg), ``limit`` (tipping or hydraulic),
-    ``radius`` and ``height`` (m, the load point), ``interpolated`` (false where the rated
-    load was computed at the pose), the payload in use and its source, the two levels.
+    Merged into the level and message when not OK. Values: ``load_utilisation``,
+    ``utilisation_level``, ``rated_load`` (kg), ``limit`` (tipping or hydraulic), ``radius``
+    and ``height`` (m, the load point), ``interpolated`` (false where the rated load was
+    computed at the pose), the two levels and the count of poses it could not rate.
     """
     cap = pipe.capacity
     u = cap.last
     cfg = pipe.cfg
-    if u is None:
-        why = f": {cap.failure}" if cap.failure else ""
-        stat.summary(Level.OK if pipe.last is None else Level.WARN,
-                     f"no load utilisation yet{why}" if pipe.last is None
-                     else f"load not rated at this pose{why}")
-    else:
-        text = {"ok": "load within its rating", "caution": "load near its rating",
-                "warning": "load above its rating"}[u.level]
-        stat.summary(UTILISATION_LEVEL[u.level], f"{text}: {utilisation_reason(pipe)}")
+    if u is not None:
+        if u.level != "ok":
+            text = {"caution": "load near its rating",
+                    "warning": "load above its rating"}[u.level]
+            stat.merge_summary(UTILISATION_LEVEL[u.level], f"{text}: {utilisation_reason(pipe)}")
         stat.add("load_utilisation", u.value)
         stat.add("rated_load", u.rated_load)
         stat.add("limit", u.limit)
         stat.add("radius", u.radius)
         stat.add("height", u.height)
         stat.add("interpolated", u.interpolated)
-    stat.add("level", pipe.utilisation_level)
-    stat.add("payload_mass", pipe.payload_mass)
-    stat.add("payload_source", pipe.payload_source)
+    elif cap.failure:
+        stat.add("rating_error", cap.failure)
+    stat.add("utilisation_level", pipe.utilisation_level)
     stat.add("utilisation_caution", cfg.utilisation_caution)
     stat.add("utilisation_warning", cfg.utilisation_warning)
     stat.add("rating_failures", cap.failures)
 
 
 def fill_payload_status(stat: StatusWrapper, pipe: Any) -> None:
-    """The ``payload estimate`` status: the newest estimate, its sigma and reason, the held one.
+    """Add the payload estimate to the monitor's status: newest estimate, sigma, reason, held.
 
-    OK while the newest estimate is valid or an announced payload is in use; WARN when the
-    estimate is in use but not valid now (the held value is used); OK with "no pressures"
-    without ``hydraulics/pressures``.
+    WARN (merged) when the estimate is the payload in use but not valid now (the held value
+    is used). ``estimate_reason`` says why an estimate is not valid (``no fresh
+    hydraulics/pressures`` without them).
     """
     cap = pipe.capacity
     est = cap.estimate
     held = cap.held
     src = pipe.payload_source
     if est is None:
-        stat.summary(Level.OK, "no estimate: no fresh hydraulics/pressures"
-                     if cap.tracker is not None else "no estimate: machine has no hydraulics")
-    elif est.valid:
-        stat.summary(Level.OK, f"estimated {max(est.mass, 0.0):.0f} kg +- {est.sigma:.0f} kg")
-    elif src == "estimated" and held is not None:
-        stat.summary(Level.WARN, f"holding {held.mass:.0f} kg (estimate not valid: "
-                                 f"{est.reason})")
+        stat.add("estimate_valid", False)
+        stat.add("estimate_reason", "no fresh hydraulics/pressures" if cap.tracker is not None
+                 else "machine has no hydraulics")
     else:
-        stat.summary(Level.OK, f"estimate not valid: {est.reason}")
-    if est is not None:
-        stat.add("estimate", est.mass)
-        stat.add("sigma", est.sigma)
-        stat.add("valid", est.valid)
-        stat.add("reason", est.reason)
+        stat.add("estimated_payload", max(est.mass, 0.0))
+        stat.add("estimate_sigma", est.sigma)
+        stat.add("estimate_valid", est.valid)
+        stat.add("estimate_reason", est.reason)
+        if not est.valid and src == "estimated" and held is not None:
+            stat.merge_summary(Level.WARN, f"payload held at {held.mass:.0f} kg (estimate "
+                                           f"not valid: {est.reason})")
     if held is not None:
         stat.add("held_estimate", held.mass)
         stat.add("held_sigma", held.sigma)
         stat.add("held_stamp", held.t)
-    stat.add("payload_mass", pipe.payload_mass)
-    stat.add("payload_source", src)
     stat.add("estimate_payload", pipe.cfg.estimate_payload)
