@@ -1,0 +1,59 @@
+"""sim_node + monitor_node, real pub/sub: the load utilisation and the weighed payload.
+
+The simulator holds 2000 kg at a mid-reach pose and announces no payload_mass; the monitor
+starts assuming 5000 kg (initial_payload_mass), weighs the load from the
+``hydraulics/pressures`` sim_node publishes, publishes ``tipover/estimated_payload`` and
+``tipover/load_utilisation`` with it, and reports both in ``/diagnostics``.
+"""
+
+import os
+import zlib
+
+from loglo_ros import ros
+from loglo_ros.capacity.model_api import default_machine_file, load_machine
+from loglo_ros.capacity.pose import Pose
+from loglo_ros.capacity.static import capacity_at
+from loglo_ros.demo import Recorder, launch_node, spin_until, stop_all
+
+Q4, Q5, MASS = 0.5, -1.4, 2000.0
+
+
+def test_monitor_publishes_utilisation_and_the_estimated_payload_from_sim_pressures(tmp_path):
+    domain = 50 + (os.getpid() * 31 + zlib.crc32(b"monitor_capacity")) % 50
+    ros.init(args=[], domain_id=domain)
+    rec = Recorder(keep_records=False)
+    sim = mon = None
+    try:
+        sim = launch_node("sim_node", domain_id=domain, log_dir=tmp_path, params={
+            "initial_boom_angle": Q4, "initial_stick_angle": Q5,
+            "initial_payload_mass": MASS, "hydraulics": True})
+        mon = launch_node("monitor_node", domain_id=domain, log_dir=tmp_path, params={
+            "tilt_source": "joint_states", "initial_payload_mass": 5000.0,
+            "diagnostic_period": 0.2, "stale_periods": 25, "predict_rate_hz": 0.0})
+
+        def seen() -> bool:
+            est = rec.values("/tipover/estimated_payload").v
+            return len(est) > 20 and any(
+                kv.key == "estimated_payload" for arr in rec.values("/diagnostics").v
+                for s in arr.status if s.name.startswith("monitor_node") for kv in s.values)
+
+        spin_until(rec, seen, timeout=40.0, procs=[sim, mon],
+                   what="estimated payload and its diagnostics")
+    finally:
+        stop_all([p for p in (mon, sim) if p is not None])
+        rec.destroy_node()
+        ros.try_shutdown()
+    est = rec.values("/tipover/estimated_payload").v
+    assert all(abs(m - MASS) <= max(0.05 * MASS, 100.0) for m in est[-10:]), est[-10:]
+    util = rec.values("/tipover/load_utilisation").v
+    rated = capacity_at(load_machine(default_machine_file()), Pose(Q4, Q5)).rated_load
+    # the last ones use the held estimate, not the 5000 kg assumed at start
+    assert abs(util[-1] - MASS / rated) <= 0.05 * MASS / rated, (util[-1], MASS / rated)
+    assert max(util) >= 5000.0 / rated * 0.97  # the first ones the initial 5000 kg
+    last = [dict((kv.key, kv.value) for kv in s.values)
+            for arr in rec.values("/diagnostics").v for s in arr.status
+            if s.name.startswith("monitor_node") and any(
+                kv.key == "estimated_payload" for kv in s.values)][-1]
+    assert last["payload_source"] == "estimated" and last["limit"] in ("tipping", "hydraulic")
+    assert abs(float(last["rated_load"]) - rated) <= 0.03 * rated
+    assert float(last["estimate_sigma"]) > 0.0 and "radius" in last and "height" in last
