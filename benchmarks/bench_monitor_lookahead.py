@@ -166,6 +166,12 @@ def live(seconds: float, domain: int, log_dir: Path) -> dict[str, float]:
         spin_until(node, lambda: pub.get_subscription_count() > 0
                    and node.count_publishers(tp.FRONT_MARGIN) > 0, timeout=60.0,
                    procs=[mon], what="monitor_node")
+        # announce the payload: the expected margins above use it (without, the monitor
+        # would use the payload it weighs from the pressures: close, but not equal)
+        pay = node.create_publisher(Float64, tp.PAYLOAD_MASS, tp.qos_for(ros, tp.PAYLOAD_MASS))
+        spin_until(node, lambda: pay.get_subscription_count() > 0, timeout=30.0, procs=[mon],
+                   what="monitor_node's payload_mass subscription")
+        pay.publish(Float64(data=float(sc.payload_mass)))
         # wait for the worker: it answers a first prediction once its model is loaded
         warm = time.perf_counter() + 30.0
         k = 0

@@ -4,7 +4,12 @@ import math
 
 import pytest
 
-from loglo_ros.capacity.model_api import Simulator, default_machine_file, load_machine
+from loglo_ros.capacity.model_api import (
+    ConfigError,
+    Simulator,
+    default_machine_file,
+    load_machine,
+)
 from loglo_ros.capacity.payload import (
     SLOW_MOTIONS,
     PayloadTracker,
@@ -150,3 +155,53 @@ def test_bad_weighing_parameters_are_refused_by_name():
         WeighingParams(pressure_sigma=-1.0)
     with pytest.raises(ValueError, match="window"):
         PayloadTracker(load_machine(default_machine_file()), window=0.0)
+
+
+def _machine_text(old, new):
+    text = default_machine_file().read_text()
+    assert text.count(old) == 1
+    return text.replace(old, new)
+
+
+def test_weighing_assumptions_come_from_the_machine_file(machine, tmp_path):
+    assert WeighingParams.for_machine(machine) == WeighingParams()  # the shipped values
+    p = tmp_path / "m.yaml"
+    p.write_text(_machine_text("  pressure_sigma: 1.0e+5", "  pressure_sigma: 4.0e+5"))
+    noisy = load_machine(p)
+    assert WeighingParams.for_machine(noisy).pressure_sigma == 4.0e5
+    q = tmp_path / "m0.yaml"
+    q.write_text(_machine_text("  pressure_sigma: 1.0e+5", "  pressure_sigma: 0.0"))
+    args = (0.5, -1.4, 12e6, 1e6)
+    s0, s1, s4 = (estimate_payload(m, *args).sigma for m in (load_machine(q), machine, noisy))
+    # at rest sigma^2 = (pressure term)^2 + (inertia term)^2: the pressure term scales with
+    # the file's pressure_sigma (0, 1x, 4x)
+    assert s0 > 0.0 and s1 > s0
+    assert s4 ** 2 - s0 ** 2 == pytest.approx(16.0 * (s1 ** 2 - s0 ** 2), rel=1e-9)
+    assert PayloadTracker(noisy).params.pressure_sigma == 4.0e5
+    # the section is a known key of the file; a misspelt one is refused by name
+    p.write_text(_machine_text("\nweighing:\n", "\nweighting:\n"))
+    with pytest.raises(ConfigError, match="weighting"):
+        load_machine(p)
+
+
+@pytest.mark.parametrize("old, new, key", [
+    ("  min_lever: 0.3", "  min_lever: -0.3", "weighing.min_lever"),
+    ("  max_rate: 0.15", "  max_rate: .nan", "weighing.max_rate"),
+    ("  friction_fraction: 0.5", "  friction_fractio: 0.5", "weighing.friction_fractio"),
+])
+def test_a_bad_weighing_key_is_refused_naming_file_and_key(tmp_path, old, new, key):
+    p = tmp_path / "m.yaml"
+    p.write_text(_machine_text(old, new))
+    with pytest.raises(ConfigError) as info:
+        load_machine(p)
+    assert str(p) in str(info.value) and key in str(info.value)
+
+
+def test_a_machine_file_without_weighing_uses_the_defaults(tmp_path):
+    text = default_machine_file().read_text()
+    start = text.index("weighing:\n")
+    end = text.index("\n# Base-ground impact") + 1
+    p = tmp_path / "m.yaml"
+    p.write_text(text[:start] + text[end:])
+    m = load_machine(p)
+    assert m.weighing is None and WeighingParams.for_machine(m) == WeighingParams()

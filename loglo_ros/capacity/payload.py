@@ -18,7 +18,8 @@ Uncertainty (one standard deviation, kg), the root sum of squares of
 - the friction model's error, ``friction_fraction`` of the viscous friction force;
 - the neglected inertia, ``acceleration_sigma`` (rad/s^2) on both joints through D11, D12;
 
-all divided by the payload's lever d tau / d m. Each default is an assumption:
+all divided by the payload's lever d tau / d m. Each value is an assumption, read from the
+machine file's ``weighing`` section (:meth:`WeighingParams.for_machine`); the shipped ones:
 ``pressure_sigma`` 0.1 MPa (0.25 % of a 40 MPa full scale, a common transducer class);
 ``friction_fraction`` 0.5 (the lumped viscous coefficient of the machine file is itself a
 fitted damping term); ``acceleration_sigma`` 0.02 rad/s^2 (what "slow motion" leaves: a boom
@@ -42,13 +43,29 @@ _UNIT = 1000.0
 
 @dataclass(frozen=True)
 class WeighingParams:
-    """Assumptions of the estimate (see the module docstring for their sources)."""
+    """Assumptions of the estimate (the machine file's ``weighing`` section, with sources).
+
+    :meth:`for_machine` reads them from a machine; the defaults below are the shipped
+    cat215b file's, for a machine file without the section.
+    """
 
     pressure_sigma: float = 0.1e6       # Pa, per transducer
     friction_fraction: float = 0.5      # of the modelled viscous friction force
     acceleration_sigma: float = 0.02    # rad/s^2, unmodelled joint accelerations
     max_rate: float = 0.15              # rad/s: faster than this is no longer "slow motion"
     min_lever: float = 0.3              # m: load lever about the boom pivot
+
+    @classmethod
+    def for_machine(cls, machine: Machine) -> WeighingParams:
+        """The machine file's ``weighing`` section; these defaults when it has none.
+
+        The defaults are the shipped cat215b file's values (their sources are given there).
+        """
+        w = getattr(machine, "weighing", None)
+        if w is None:
+            return cls()
+        return cls(w.pressure_sigma, w.friction_fraction, w.acceleration_sigma, w.max_rate,
+                   w.min_lever)
 
     def __post_init__(self) -> None:
         for name in ("pressure_sigma", "friction_fraction", "acceleration_sigma", "max_rate",
@@ -92,7 +109,7 @@ def estimate_payload(machine: Machine, boom_angle: float, stick_angle: float,
     if machine.hydraulics is None:
         raise ValueError(f"machine {machine.name!r}: hydraulics: weighing needs the boom "
                          f"cylinders")
-    prm = params or WeighingParams()
+    prm = params or WeighingParams.for_machine(machine)
     if plant is None or plant.machine is not machine or plant.slope != slope:
         plant = ModelPlant(machine, slope)
     cyl = machine.hydraulics.boom.cylinder
@@ -161,7 +178,7 @@ class PayloadTracker:
         self.stable_band = float(stable_band)
         self.stable_floor = float(stable_floor)
         self._raw: list[tuple[float, float]] = []
-        base = params or WeighingParams()
+        base = params or WeighingParams.for_machine(machine)
         self.params = WeighingParams(base.pressure_sigma, base.friction_fraction, max_acc,
                                      base.max_rate, base.min_lever)
         self._plant = ModelPlant(machine, self.slope)

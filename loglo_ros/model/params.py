@@ -99,6 +99,24 @@ class ImpactParams:
 
 
 @dataclass(frozen=True)
+class Weighing:
+    """Assumptions of the payload weighed from the boom pressures (``weighing`` section).
+
+    Read by :mod:`loglo_ros.capacity.payload` (the model itself does not use them):
+    ``pressure_sigma`` (Pa, one sigma per transducer), ``friction_fraction`` (of the modelled
+    viscous friction force), ``acceleration_sigma`` (rad/s^2, unmodelled joint
+    accelerations), ``max_rate`` (rad/s, the fastest "slow motion"), ``min_lever`` (m, the
+    shortest load lever about the boom pivot that still weighs).
+    """
+
+    pressure_sigma: float
+    friction_fraction: float
+    acceleration_sigma: float
+    max_rate: float
+    min_lever: float
+
+
+@dataclass(frozen=True)
 class Machine:
     """A whole machine description. Cheap to copy and vary with :func:`dataclasses.replace`."""
 
@@ -113,6 +131,7 @@ class Machine:
     impact: ImpactParams
     hydraulics: HydraulicParams | None = None
     source: str | None = None
+    weighing: Weighing | None = None
 
     # Short-hands used everywhere in the model code.
     @property
@@ -157,7 +176,7 @@ def machine_from_mapping(data: Any, src: Source | None = None) -> Machine:
     """Validate parsed machine data (see the shipped ``cat215b.yaml`` for the layout)."""
     src = src if src is not None else Source()
     top = src.mapping(data, "")
-    src.keys(top, "", required=_TOP_REQUIRED)
+    src.keys(top, "", required=_TOP_REQUIRED, optional=("weighing",))
     name = src.string(top, "", "name")
     gravity = src.number(top, "", "gravity", positive=True)
 
@@ -198,10 +217,23 @@ def machine_from_mapping(data: Any, src: Source | None = None) -> Machine:
     )
 
     hydraulics = _hydraulics(top["hydraulics"], src, limits)
+    weighing = _weighing(top["weighing"], src) if "weighing" in top else None
     return Machine(name=name, gravity=gravity, geometry=Geometry(d3, a4, a5, edges),
                    base=links["base"], boom=links["boom"], stick=links["stick"],
                    limits=limits, payload=payload, impact=impact, hydraulics=hydraulics,
-                   source=src.file)
+                   source=src.file, weighing=weighing)
+
+
+_WEIGHING_KEYS = ("pressure_sigma", "friction_fraction", "acceleration_sigma", "max_rate",
+                  "min_lever")
+
+
+def _weighing(data: Any, src: Source) -> Weighing:
+    """The optional ``weighing`` section: every key required, each finite and >= 0."""
+    w = src.mapping(data, "weighing")
+    src.keys(w, "weighing", required=_WEIGHING_KEYS)
+    vals = [src.number(w, "weighing", k, minimum=0.0) for k in _WEIGHING_KEYS]
+    return Weighing(*vals)
 
 
 def _link(src: Source, data: Any, key: str) -> Link:

@@ -64,6 +64,26 @@ payload:
   # is at the static tipping limit at full horizontal reach, 7 m, where the limit is 5019 kg).
   max_mass: 8000.0
 
+# On-board weighing: the payload estimated from the boom cylinder pressures and the pose
+# (loglo_ros/capacity/payload.py, issue 13; the monitor's tipover/estimated_payload). The
+# paper weighs nothing; each value is an assumption.
+weighing:
+  # Assumption: 0.1 MPa one sigma per pressure transducer, 0.25 % of a 40 MPa full scale
+  # (a common industrial transducer class; the relief pressure here is 26 MPa).
+  pressure_sigma: 1.0e+5
+  # Assumption: 50 % of the modelled viscous friction force c_f X_dot: the lumped friction of
+  # hydraulics.boom.cylinder below is itself a fitted damping term.
+  friction_fraction: 0.5
+  # Assumption: 0.02 rad/s^2 of unmodelled joint acceleration (a boom at 0.1 rad/s changing
+  # speed over 5 s); the monitor's tracker replaces it with its fitted bound (0.05 rad/s^2).
+  acceleration_sigma: 0.02
+  # Assumption: "slow motion" ends at 0.15 rad/s on either joint (the corpus' slow motions
+  # move at 0.01-0.15 rad/s); faster, no estimate is vouched for.
+  max_rate: 0.15
+  # Assumption: with the load within 0.3 m of the boom pivot (horizontally) the pressures
+  # carry too little payload information to weigh.
+  min_lever: 0.3
+
 # Base-ground impact (section 3.2, algorithm step 5).
 impact:
   # Assumption: after the plastic impact of the free edge, a base rate below 0.01 rad/s
