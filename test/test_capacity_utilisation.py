@@ -16,14 +16,6 @@ def machine():
     return load_machine(default_machine_file())
 
 
-def _cell_spread(chart, radius, height):
-    """How much the rated load changes over the grid cell holding the point (kg)."""
-    i = math.floor((radius - chart.r0) / chart.step)
-    j = math.floor((height - chart.h0) / chart.step)
-    corners = chart.rated[i:i + 2, j:j + 2]
-    return float(np.nanmax(corners) - np.nanmin(corners))
-
-
 # off-grid load points: one tipping-limited far out, one hydraulic-limited high up
 @pytest.mark.parametrize("radius, height", [(6.13, 1.37), (4.27, 5.11)])
 def test_utilisation_crosses_one_where_a_payload_ramp_crosses_the_rated_load(machine, radius,
@@ -34,7 +26,7 @@ def test_utilisation_crosses_one_where_a_payload_ramp_crosses_the_rated_load(mac
     values = [load_utilisation(machine, float(m), pose.boom_angle, pose.stick_angle).value
               for m in ramp]
     crossing = ramp[np.argmax(np.array(values) >= 1.0)]
-    step = _cell_spread(chart_for(machine), radius, height)
+    step = chart_for(machine).cell_spread(radius, height)
     assert 0.0 < step < 0.03 * direct                  # one interpolation step is small ...
     assert abs(crossing - direct) <= step + 1.0        # ... and the crossing is within it
     assert values == sorted(values)                    # monotone in the payload
@@ -57,7 +49,7 @@ def test_utilisation_of_a_simulated_payload_ramp_crosses_at_the_rated_load(machi
             r, h = load_point(machine, s.boom_angle, s.stick_angle)
     assert s.phase.value == "stable"
     sag_direct = capacity_at(machine, Pose(s.boom_angle, s.stick_angle)).rated_load
-    step = _cell_spread(chart_for(machine), r, h)
+    step = chart_for(machine).cell_spread(r, h)
     # crossing within one interpolation step plus one payload increment of the ramp
     assert abs(crossing - direct) <= step + 0.003 * direct
     assert abs(sag_direct - direct) < 0.01 * direct  # the arm barely sags under the ramp

@@ -2,7 +2,6 @@
 
 import math
 
-import numpy as np
 import pytest
 
 from loglo_ros.capacity.model_api import Simulator, default_machine_file, load_machine
@@ -46,14 +45,6 @@ def _held_run(machine, pose, events, *, m0, duration, rate=100.0):
     return cols
 
 
-def _cell_spread(chart, radius, height):
-    """How much the rated load changes over the grid cell holding the point (kg)."""
-    i = math.floor((radius - chart.r0) / chart.step)
-    j = math.floor((height - chart.h0) / chart.step)
-    corners = chart.rated[i:i + 2, j:j + 2]
-    return float(np.nanmax(corners) - np.nanmin(corners))
-
-
 # one load point where tipping limits (far out), one where the boom cylinders do (high up)
 @pytest.mark.parametrize("radius, height", [(6.13, 1.37), (4.27, 5.11)])
 def test_monitor_utilisation_crosses_one_where_a_payload_ramp_crosses_the_rated_load(
@@ -68,7 +59,7 @@ def test_monitor_utilisation_crosses_one_where_a_payload_ramp_crosses_the_rated_
                  and o.load_utilisation >= 1.0)
     # the rated load at the pose the simulator holds then (the arm sags on its oil columns)
     direct = capacity_at(machine, Pose(*cross.angles)).rated_load
-    step = _cell_spread(chart_for(machine), *load_point(machine, *cross.angles))
+    step = chart_for(machine).cell_spread(*load_point(machine, *cross.angles))
     increment = 0.005 * rated
     assert 0.0 < step < 0.03 * direct
     assert direct - step <= cross.payload_mass <= direct + step + increment

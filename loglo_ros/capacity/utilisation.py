@@ -135,6 +135,20 @@ class CapacityChart:
         cap = capacity_at(self.machine, pose, slope=self.slope, plant=self._plant)
         return cap.rated_load, cap.limit, False
 
+    def cell_spread(self, radius: float, height: float) -> float:
+        """One interpolation step (kg): the rated load's range over the grid cell of the point.
+
+        NaN where the cell is outside the grid or none of its corners is reachable.
+        """
+        i = math.floor((radius - self.r0) / self.step)
+        j = math.floor((height - self.h0) / self.step)
+        if not (0 <= i < len(self.radii) - 1 and 0 <= j < len(self.heights) - 1):
+            return math.nan
+        corners = self.rated[i:i + 2, j:j + 2]
+        if not np.any(np.isfinite(corners)):
+            return math.nan
+        return float(np.nanmax(corners) - np.nanmin(corners))
+
     def utilisation(self, payload: float, radius: float, height: float, *,
                     pose: Pose | None = None, thresholds: Thresholds | None = None
                     ) -> Utilisation:
