@@ -56,7 +56,8 @@ class Source:
         allowed = set(req) | set(optional)
         for k in data:
             if k not in allowed:
-                raise self.error(join_key(key, str(k)),
+                name = str(k) if str(k).isprintable() else repr(str(k))  # one-line message
+                raise self.error(join_key(key, name),
                                  f"unknown key (allowed: {', '.join(sorted(allowed))})")
         for k in req:
             if k not in data:
