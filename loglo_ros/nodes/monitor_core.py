@@ -518,7 +518,8 @@ class MonitorPipeline:
         machine: a :class:`loglo_ros.model.params.Machine`.
         cfg: the settings.
         weighing: the payload estimate's assumptions
-            (:class:`~loglo_ros.capacity.payload.WeighingParams`; None: the defaults).
+            (:class:`~loglo_ros.capacity.payload.WeighingParams`; None: the machine file's
+            ``weighing`` section).
     """
 
     def __init__(self, machine: Any, cfg: MonitorConfig, *, lookahead: Any = "local",
@@ -745,13 +746,11 @@ class MonitorPipeline:
             a4, a5 = float(d.acc[0]), float(d.acc[1])
         tilt = self.tilt if self.tilt is not None else 0.0
         est = self._weigh(s.t, s.boom_angle, s.stick_angle, v4, v5, tilt, mono)
-        out = self._assess(s.t, s.boom_angle, s.stick_angle, v4, v5, a4, a5, tilt, mono)
+        weighed = max(est.mass, 0.0) if est is not None and est.valid else None
+        out = self._assess(s.t, s.boom_angle, s.stick_angle, v4, v5, a4, a5, tilt, mono,
+                           weighed)
         if isinstance(out, Rejection):
             self.joint_watch.last, self.tilt_watch.last, self.tilt = before
-            return out
-        if est is not None and est.valid:
-            out = dataclasses.replace(out, estimated_payload=max(est.mass, 0.0))
-            self.last = out
         return out
 
     def _weigh(self, t: float, q4: float, q5: float, v4: float, v5: float, tilt: float,
@@ -781,7 +780,8 @@ class MonitorPipeline:
             a.force_angle_front, a.force_angle_rear, *a.centre_of_gravity, *a.net_force))
 
     def _assess(self, t: float, q4: float, q5: float, v4: float, v5: float, a4: float,
-                a5: float, tilt: float, mono: float) -> Output | Rejection:
+                a5: float, tilt: float, mono: float,
+                weighed: float | None = None) -> Output | Rejection:
         from ..model.monitor import assess
         from .tip_state import Decision
 
@@ -830,7 +830,8 @@ class MonitorPipeline:
                      decision_front=dec_front, decision_rear=dec_rear, tilt_rate=tilt_rate,
                      rates=(v4, v5), angles=(q4, q5),
                      load_utilisation=u.value if u is not None else None,
-                     payload_mass=self.payload_mass, payload_source=self.payload_source)
+                     estimated_payload=weighed, payload_mass=self.payload_mass,
+                     payload_source=self.payload_source)
         self.last = out
         return out
 
