@@ -185,12 +185,16 @@ class PayloadTracker:
         self._samples: list[tuple[float, float, float]] = []
 
     def _fit(self) -> tuple[float, float]:
-        n = len(self._samples)
-        tm = sum(x[0] for x in self._samples) / n
-        den = sum((x[0] - tm) ** 2 for x in self._samples)
-        a4 = sum((x[0] - tm) * x[1] for x in self._samples) / den
-        a5 = sum((x[0] - tm) * x[2] for x in self._samples) / den
-        return a4, a5
+        """Least-squares slopes (rad/s^2) of both rates over the window, in one pass."""
+        samples = self._samples
+        tm = sum(x[0] for x in samples) / len(samples)
+        den = n4 = n5 = 0.0
+        for t, v4, v5 in samples:
+            dt = t - tm
+            den += dt * dt
+            n4 += dt * v4
+            n5 += dt * v5
+        return n4 / den, n5 / den
 
     def update(self, t: float, boom_angle: float, stick_angle: float, boom_rate: float,
                stick_rate: float, boom_p_in: float, boom_p_out: float, *,
