@@ -45,14 +45,33 @@ ASSESSMENT_VALUES = ("energy_stability_front", "energy_stability_rear", "force_a
 MARGIN_CAUTION = "a margin near its warning level"
 
 
+#: Diagnostic level of each load-utilisation level.
+UTILISATION_LEVEL = {"ok": Level.OK, "caution": Level.WARN, "warning": Level.ERROR}
+
+
+def utilisation_reason(pipe: Any) -> str:
+    """``load utilisation 0.93 of the rated load 4100 kg`` (the newest rating), or ""."""
+    u = getattr(pipe.capacity, "last", None)
+    if u is None:
+        return ""
+    return (f"load utilisation {u.value:.2f} of the rated load {u.rated_load:.0f} kg "
+            f"({u.limit} limits) at {u.radius:.2f} m / {u.height:.2f} m")
+
+
 def caution_reason(pipe: Any) -> str:
-    """Why ``pipe`` is (or would be) in caution: a predicted tip, or a margin near its level."""
+    """Why ``pipe`` is (or would be) in caution.
+
+    A predicted tip, the load utilisation at or above its caution level, or a margin near
+    its level.
+    """
     f = pipe.forecast
     if f is not None and pipe.forecast_caution:
         return (f"a tip over the {f.edge} edge predicted in {f.time_to_tip:.2f} s "
                 f"with the valve commands held")
     if pipe.forecast_caution:
         return "a tip predicted (the look-ahead cannot start from the present state)"
+    if getattr(pipe, "utilisation_level", "ok") != "ok":
+        return utilisation_reason(pipe)
     return MARGIN_CAUTION
 
 
@@ -83,7 +102,11 @@ def fill_status(stat: StatusWrapper, pipe: Any, mono: float, *, reported_drops: 
     state = pipe.state
     cfg = pipe.cfg
     stale = pipe.stale_inputs(mono)
-    stat.summary(LEVEL[state], state_message(state, stale, caution=caution_reason(pipe)))
+    msg = state_message(state, stale, caution=caution_reason(pipe))
+    if (state is MonitorState.WARNING and pipe.utilisation_level == "warning"
+            and not pipe.latch.raised):
+        msg = f"load above its warning level: {utilisation_reason(pipe)}"
+    stat.summary(LEVEL[state], msg)
     total = pipe.drops.total
     if total > reported_drops:
         kinds = ", ".join(f"{k} {n}" for k, n in sorted(pipe.drops.counts.items()))
@@ -111,6 +134,7 @@ def fill_status(stat: StatusWrapper, pipe: Any, mono: float, *, reported_drops: 
     for name in ("warning_margin_front", "warning_margin_rear"):
         stat.add(name, getattr(cfg, name))
     stat.add("payload_mass", pipe.payload_mass)
+    stat.add("payload_source", pipe.payload_source)
     stat.add("tilt_source", cfg.tilt_source)
     stat.add("samples", pipe.samples)
     stat.add("dropped", total)
@@ -119,6 +143,8 @@ def fill_status(stat: StatusWrapper, pipe: Any, mono: float, *, reported_drops: 
     stat.add("stale_inputs", ",".join(stale))
     stat.add("stale_episodes", pipe.stale_episodes)
     stat.add("ignored_joints", ",".join(sorted(pipe.unknown_names)))
+    fill_capacity_status(stat, pipe)
+    fill_payload_status(stat, pipe)
     return total
 
 
@@ -144,3 +170,63 @@ def _add_look_ahead(stat: StatusWrapper, pipe: Any, worker: Any) -> None:
         stat.add("predicted_pressures", "measured" if f.pressures_measured else "estimated")
     stat.add("valve_commands", ",".join(
         "-" if pipe.commands[c] is None else f"{pipe.commands[c]:g}" for c in ("boom", "stick")))
+
+
+def fill_capacity_status(stat: StatusWrapper, pipe: Any) -> None:
+    """Add the load utilisation to the monitor's status (OK / WARN at caution / ERROR at warning).
+
+    Merged into the level and message when not OK. Values: ``load_utilisation``,
+    ``utilisation_level``, ``rated_load`` (kg), ``limit`` (tipping or hydraulic), ``radius``
+    and ``height`` (m, the load point), ``interpolated`` (false where the rated load was
+    computed at the pose), the two levels and the count of poses it could not rate.
+    """
+    cap = pipe.capacity
+    u = cap.last
+    cfg = pipe.cfg
+    if u is not None:
+        if u.level != "ok":
+            text = {"caution": "load near its rating",
+                    "warning": "load above its rating"}[u.level]
+            stat.merge_summary(UTILISATION_LEVEL[u.level], f"{text}: {utilisation_reason(pipe)}")
+        stat.add("load_utilisation", u.value)
+        stat.add("rated_load", u.rated_load)
+        stat.add("limit", u.limit)
+        stat.add("radius", u.radius)
+        stat.add("height", u.height)
+        stat.add("interpolated", u.interpolated)
+    elif cap.failure:
+        stat.add("rating_error", cap.failure)
+    stat.add("utilisation_level", pipe.utilisation_level)
+    stat.add("utilisation_caution", cfg.utilisation_caution)
+    stat.add("utilisation_warning", cfg.utilisation_warning)
+    stat.add("rating_failures", cap.failures)
+
+
+def fill_payload_status(stat: StatusWrapper, pipe: Any) -> None:
+    """Add the payload estimate to the monitor's status: newest estimate, sigma, reason, held.
+
+    WARN (merged) when the estimate is the payload in use but not valid now (the held value
+    is used). ``estimate_reason`` says why an estimate is not valid (``no fresh
+    hydraulics/pressures`` without them).
+    """
+    cap = pipe.capacity
+    est = cap.estimate
+    held = cap.held
+    src = pipe.payload_source
+    if est is None:
+        stat.add("estimate_valid", False)
+        stat.add("estimate_reason", "no fresh hydraulics/pressures" if cap.tracker is not None
+                 else "machine has no hydraulics")
+    else:
+        stat.add("estimated_payload", max(est.mass, 0.0))
+        stat.add("estimate_sigma", est.sigma)
+        stat.add("estimate_valid", est.valid)
+        stat.add("estimate_reason", est.reason)
+        if not est.valid and src == "estimated" and held is not None:
+            stat.merge_summary(Level.WARN, f"payload held at {held.mass:.0f} kg (estimate "
+                                           f"not valid: {est.reason})")
+    if held is not None:
+        stat.add("held_estimate", held.mass)
+        stat.add("held_sigma", held.sigma)
+        stat.add("held_stamp", held.t)
+    stat.add("estimate_payload", pipe.cfg.estimate_payload)
