@@ -49,11 +49,6 @@ sensor_msgs = ros.sensor_msgs
 diagnostic_msgs = ros.diagnostic_msgs
 
 NODE_NAME = "guard_node"
-#: The monitor's load utilisation (std_msgs/Float64, payload / rated load; issue 13);
-#: subscribed best effort, which matches a reliable or a best-effort publisher.
-LOAD_UTILISATION = getattr(tp, "LOAD_UTILISATION", "tipover/load_utilisation")
-
-
 def guard_config(v: Values) -> GuardConfig:
     """The core's GuardConfig of the parameter values ``v`` (ConfigError if bad)."""
     try:
@@ -114,8 +109,8 @@ class GuardNode(ros.Node):
                                  qos(ros, tp.FRONT_MARGIN))
         self.create_subscription(std_msgs.msg.String, tp.STATE, self._on_monitor_state,
                                  qos(ros, tp.STATE))
-        self.create_subscription(f64, LOAD_UTILISATION, self._on_utilisation,
-                                 tp.qos(ros, tp.QosKind.SENSOR))
+        self.create_subscription(f64, tp.LOAD_UTILISATION, self._on_utilisation,
+                                 qos(ros, tp.LOAD_UTILISATION))
         self.updater = Updater(self.get_name(), self._publish_diagnostics,
                                period=v.diagnostic_period, hardware_id=v.hardware_id)
         self.updater.add("guard", self._diagnose)
