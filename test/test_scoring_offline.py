@@ -276,3 +276,20 @@ def test_score_check_exits_1_unless_the_judgement_passes(tmp_path, rear_runs, ca
     # a stable run alone measures no lead time: the judgement cannot pass
     assert main(["score", str(STABLE), "--check", *cache]) == 1
     capsys.readouterr()
+
+
+def test_score_paths_in_worker_processes_gives_the_same_scores_in_the_same_order():
+    from loglo_ros.scoring.report import score_paths
+
+    files = [CORPUS / "corpus_2026_032_stable_pick.yaml", STABLE,
+             CORPUS / "corpus_2026_002_tip_front_drop.yaml"]
+    one = score_paths(files, jobs=1)
+    two = score_paths(files, jobs=2)
+    assert [r.name for r in two] == [f.stem for f in files]
+    assert [r.as_dict() for r in two] == [r.as_dict() for r in one]
+    assert len(two[2].events) == 1  # the tip run is scored as a tip, in its place
+
+
+def test_score_command_refuses_a_negative_jobs_count(capsys):
+    assert main(["score", str(STABLE), "--jobs", "-2"]) == 2
+    assert "--jobs" in capsys.readouterr().err

@@ -48,6 +48,9 @@ def score_arguments(s: argparse.ArgumentParser) -> None:
                    help="cache scenario runs here (default $LOGLO_SCORE_CACHE, else none); "
                         "keyed by the file, the settings and the package's sources")
     s.add_argument("--progress", action="store_true", help="name each run on stderr")
+    s.add_argument("--jobs", type=int, default=0, metavar="N",
+                   help="run scenario files in N worker processes (default 0: every local "
+                        "core; 1: in this process)")
     s.add_argument("--check", action="store_true",
                    help="exit 1 unless 0 misses, <= 1 false alarm per hour of stable "
                         "operation and median lead time >= 1.0 s")

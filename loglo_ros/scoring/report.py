@@ -23,6 +23,7 @@ import math
 import os
 import sys
 from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -184,24 +185,44 @@ def score_scenario(path: str | Path, settings: OfflineSettings | None = None, *,
 
 def score_paths(paths: Iterable[str | Path], settings: OfflineSettings | None = None, *,
                 rate: float = 100.0, cache: Path | None = None,
-                progress: Callable[[str], None] | None = None) -> list[RunScore]:
-    """One score per run named by ``paths`` (see :func:`collect`)."""
+                progress: Callable[[str], None] | None = None, jobs: int = 1
+                ) -> list[RunScore]:
+    """One score per run named by ``paths`` (see :func:`collect`), in their order.
+
+    Scenario files are simulated and monitored offline; with ``jobs`` > 1 they run in that
+    many worker processes (each run is deterministic and independent of the others, so the
+    scores are the same as with one: tested). Run directories and MCAP recordings are only
+    read, in this process.
+    """
     from .sources import from_mcap, from_run_dir
 
     settings = settings or OfflineSettings()
     horizon = settings.horizon or HORIZON
-    out: list[RunScore] = []
-    for item in collect(paths):
+    items = collect(paths)
+    out: list[RunScore | None] = [None] * len(items)
+    scenarios = [k for k, item in enumerate(items) if item.kind == "scenario"]
+    if jobs > 1 and len(scenarios) > 1:
+        with ProcessPoolExecutor(max_workers=min(jobs, len(scenarios))) as pool:
+            futures = {pool.submit(score_scenario, items[k].path, settings, rate=rate,
+                                   cache=cache): k for k in scenarios}
+            for fut in as_completed(futures):
+                k = futures[fut]
+                if progress is not None:
+                    progress(f"scored {items[k].path}")
+                out[k] = fut.result()
+    for k, item in enumerate(items):
+        if out[k] is not None:
+            continue
         if progress is not None:
             progress(f"scoring {item.path}")
         if item.kind == "scenario":
-            out.append(score_scenario(item.path, settings, rate=rate, cache=cache))
+            out[k] = score_scenario(item.path, settings, rate=rate, cache=cache)
         elif item.kind == "run_dir":
-            out.append(score_timelines(from_run_dir(item.path, settings=settings),
-                                       horizon=horizon))
+            out[k] = score_timelines(from_run_dir(item.path, settings=settings),
+                                     horizon=horizon)
         else:
-            out.append(score_timelines(from_mcap(item.path), horizon=horizon))
-    return out
+            out[k] = score_timelines(from_mcap(item.path), horizon=horizon)
+    return [r for r in out if r is not None]
 
 
 def _fmt(x: float | None, spec: str = ".2f") -> str:
@@ -255,9 +276,12 @@ def as_json(runs: Sequence[RunScore], t: Totals, extra: dict[str, Any] | None = 
 
 def sweep(paths: Sequence[str | Path], *, levels: Sequence[float] = SWEEP_LEVELS,
           horizons: Sequence[float] = SWEEP_HORIZONS, rate: float = 100.0,
-          cache: Path | None = None, progress: Callable[[str], None] | None = None
-          ) -> list[dict[str, Any]]:
-    """Totals over the scenario files of ``paths`` for every (warning level, horizon)."""
+          cache: Path | None = None, progress: Callable[[str], None] | None = None,
+          jobs: int = 1) -> list[dict[str, Any]]:
+    """Totals over the scenario files of ``paths`` for every (warning level, horizon).
+
+    ``jobs``: worker processes for the scenario runs of each point (:func:`score_paths`).
+    """
     scen = [i.path for i in collect(paths) if i.kind == "scenario"]
     if not scen:
         raise ValueError("--sweep needs scenario files (the monitor is re-run on them)")
@@ -272,7 +296,7 @@ def sweep(paths: Sequence[str | Path], *, levels: Sequence[float] = SWEEP_LEVELS
                 s = OfflineSettings()  # the defaults: the same runs as a plain score
             if progress is not None:
                 progress(f"sweep: warning level {level / 1e3:g} kN m, horizon {h:g} s")
-            runs = [score_scenario(p, s, rate=rate, cache=cache) for p in scen]
+            runs = score_paths(scen, s, rate=rate, cache=cache, jobs=jobs)
             out.append({"warning_margin": level, "horizon": h, **totals(runs).as_dict()})
     return out
 
@@ -332,6 +356,9 @@ def score_command(ns: argparse.Namespace) -> int:
     if not (ns.rate > 0.0 and math.isfinite(ns.rate)):
         error(f"--rate must be a positive number of Hz, got {ns.rate}")
         return 2
+    if ns.jobs < 0:
+        error(f"--jobs must be >= 0 (0: every local core), got {ns.jobs}")
+        return 2
     settings = OfflineSettings(horizon=ns.horizon)
     try:
         settings.check()
@@ -341,10 +368,12 @@ def score_command(ns: argparse.Namespace) -> int:
 
             warm_up()
         say = (lambda m: print(m, file=sys.stderr)) if ns.progress else None
-        runs = score_paths(ns.paths, settings, rate=ns.rate, cache=cache, progress=say)
+        jobs = ns.jobs if ns.jobs > 0 else (os.cpu_count() or 1)
+        runs = score_paths(ns.paths, settings, rate=ns.rate, cache=cache, progress=say,
+                           jobs=jobs)
         points = None
         if ns.sweep:
-            points = sweep(ns.paths, rate=ns.rate, cache=cache, progress=say)
+            points = sweep(ns.paths, rate=ns.rate, cache=cache, progress=say, jobs=jobs)
             plot_sweep(points, ns.sweep)
     except (FileNotFoundError, ValueError, ConfigError) as exc:
         error(str(exc))
