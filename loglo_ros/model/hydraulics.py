@@ -417,14 +417,27 @@ def circuit_rates(h: SupplyRec, p: CircuitRec, q: float, qdot: float, s: float, 
     Returns ``(dP_i, dP_o, ds, tau, P_s)``: pressure rates (Pa/s), spool rate (1/s), joint
     torque (N m, + increases q) and the supply pressure (Pa, a diagnostic).
     """
+    a_PA, a_BT, a_PB, a_AT, a_e = valve_areas(p.valve, s)
+    P_s = supply_pressure(h, a_PA, a_PB, a_e, P_i, P_o)
+    return circuit_rates_at(h, p, q, qdot, s, P_i, P_o, u, a_PA, a_BT, a_PB, a_AT, P_s)
+
+
+@jit_inline
+def circuit_rates_at(h: SupplyRec, p: CircuitRec, q: float, qdot: float, s: float, P_i: float,
+                  P_o: float, u: float, a_PA: float, a_BT: float, a_PB: float, a_AT: float,
+                  P_s: float) -> tuple[float, float, float, float, float]:
+    """:func:`circuit_rates` given the valve's areas (m^2) and the supply pressure ``P_s`` (Pa).
+
+    The areas and ``P_s`` depend on the spool and the two pressures only (eqs. (10)-(12)), so
+    a caller that varies the joint's angle or rate alone (the Jacobian's columns of ``q`` and
+    ``qdot``, :mod:`.jacobian`) reuses them instead of solving eq. (12) again: the same numbers.
+    """
     c = p.cyl
     v = p.valve
     k = h.k
     lam = h.dp_lam
     lam2 = lam * lam
     Pt = h.P_tank
-    a_PA, a_BT, a_PB, a_AT, a_e = valve_areas(v, s)
-    P_s = supply_pressure(h, a_PA, a_PB, a_e, P_i, P_o)
     qi = 0.0  # net flow into the head chamber
     qo = 0.0  # net flow into the rod chamber
     if a_PA > 0.0:                                                  # (10), PA edge

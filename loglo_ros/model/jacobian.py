@@ -26,7 +26,7 @@ states of every phase (a missed coupling fails there).
 import numpy as np
 
 from . import kernels as kn
-from .hydraulics import circuit_rates
+from .hydraulics import circuit_rates, circuit_rates_at, supply_pressure, valve_areas
 from .jit import flush_stale, jit_inline
 
 __all__ = ["JACOBIAN_COST", "hydraulic_jacobian", "mechanics"]
@@ -103,13 +103,22 @@ def hydraulic_jacobian(t: float, y: np.ndarray, P: kn.ModelParams, S: np.ndarray
             iq, iv, i_s, ipi, ipo = kn.Q5, kn.V5, kn.SS, kn.PSI, kn.PSO
             u = kn.command(S, kn.S_STICK, t)
         q, v, s, pi, po = y[iq], y[iv], y[i_s], y[ipi], y[ipo]
+        # the valve's areas and the supply pressure (eq. (12)) read the spool and the two
+        # pressures only: solved once here for the angle and rate columns
+        a_PA, a_BT, a_PB, a_AT, a_e = valve_areas(rec.valve, s)
+        P_s = supply_pressure(P.supply, a_PA, a_PB, a_e, pi, po)
         for k in range(5):
             j = iq if k == 0 else (iv if k == 1 else (i_s if k == 2 else (ipi if k == 3
                                                                             else ipo)))
             d = delt[j]
-            dpi, dpo, ds, _, _ = circuit_rates(
-                P.supply, rec, q + d if k == 0 else q, v + d if k == 1 else v,
-                s + d if k == 2 else s, pi + d if k == 3 else pi, po + d if k == 4 else po, u)
+            if k < 2:
+                dpi, dpo, ds, _, _ = circuit_rates_at(
+                    P.supply, rec, q + d if k == 0 else q, v + d if k == 1 else v, s, pi, po,
+                    u, a_PA, a_BT, a_PB, a_AT, P_s)
+            else:
+                dpi, dpo, ds, _, _ = circuit_rates(
+                    P.supply, rec, q, v, s + d if k == 2 else s, pi + d if k == 3 else pi,
+                    po + d if k == 4 else po, u)
             J[ipi, j] = (dpi - f0[ipi]) / d
             J[ipo, j] = (dpo - f0[ipo]) / d
             J[i_s, j] = (ds - f0[i_s]) / d
