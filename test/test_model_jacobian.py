@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 
 from loglo_ros.model import kernels as kn
-from loglo_ros.model.jacobian import JACOBIAN_COST, hydraulic_jacobian
+from loglo_ros.model.jacobian import JACOBIAN_COST, hydraulic_jacobian, hydraulic_time_derivative
 from loglo_ros.model.monitor import ModelPlant
 from loglo_ros.model.params import load_machine
-from loglo_ros.model.rodas import SQRT_UROUND, dense_jacobian
+from loglo_ros.model.rodas import SQRT_UROUND, dense_jacobian, dense_time_derivative
 from loglo_ros.paths import default_machine_file
 
 CASES = [(0.0, 0.0), (5000.0, 0.0), (0.0, math.radians(-20.0)), (5000.0, math.radians(-20.0))]
@@ -115,6 +115,25 @@ def test_the_structured_jacobian_equals_dense_forward_differences(machine, param
         bad = np.abs(J - Jd) > 1e-9 * scale
         assert not bad.any(), (f"phase {code}: entries {np.argwhere(bad).tolist()} differ: "
                                f"{J[bad]} vs {Jd[bad]}")
+
+
+@pytest.mark.parametrize("code", CODES)
+def test_the_spool_rows_time_derivative_equals_the_dense_forward_difference(machine, params,
+                                                                           code):
+    # time enters only through the commands: the same numbers as rhs(t + delt) - rhs(t),
+    # bit for bit, the spool rows nonzero where the command ramps (and not clamped)
+    dense = dense_time_derivative(kn.rhs)
+    moving = 0
+    for P, S, t, y in _draws(machine, params, code, 40 + code, smooth=False):
+        f0 = np.empty(12)
+        kn.rhs(t, y, P, S, f0)
+        ref = np.empty(12)
+        assert dense(t, y.copy(), P, S, f0, np.empty(12), ref) == 1
+        ft = np.full(12, np.nan)
+        assert hydraulic_time_derivative(t, y, P, S, f0, np.empty(12), ft) == 0
+        assert np.array_equal(ft, ref), (code, ft, ref)
+        moving += int(ft[kn.SB] != 0.0) + int(ft[kn.SS] != 0.0)
+    assert moving > N_PER_CASE
 
 
 def _central(t, y, P, S, rel):

@@ -34,11 +34,13 @@ def _run_hydraulic(y: np.ndarray, P: kernels.ModelParams, S: np.ndarray, st: np.
     """:func:`.rodas.run` on the hydraulic model's kernels (bound at compile time).
 
     The Jacobian is :func:`.jacobian.hydraulic_jacobian` (forward differences on the parts
-    of the right-hand side, over the states each part reads).
+    of the right-hand side, over the states each part reads), the time derivative
+    :func:`.jacobian.hydraulic_time_derivative` (the spool rows only).
     """
-    out: tuple[int, int] = run(kernels.rhs, kernels.guards, jacobian.hydraulic_jacobian, y, P,
-                               S, st, t_bound, t_stop, rtol, atol, max_step, nonautonomous, gdir,
-                               g_old, buf_t, buf_y0, buf_y1, buf_h2, buf_h3)
+    out: tuple[int, int] = run(kernels.rhs, kernels.guards, jacobian.hydraulic_jacobian,
+                               jacobian.hydraulic_time_derivative, y, P, S, st, t_bound, t_stop,
+                               rtol, atol, max_step, nonautonomous, gdir, g_old, buf_t, buf_y0,
+                               buf_y1, buf_h2, buf_h3)
     return out
 
 

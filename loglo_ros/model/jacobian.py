@@ -23,13 +23,16 @@ forward difference the dense Jacobian would take, restricted to the rows that ca
 states of every phase (a missed coupling fails there).
 """
 
+import math
+
 import numpy as np
 
 from . import kernels as kn
 from .hydraulics import circuit_rates, circuit_rates_at, supply_pressure, valve_areas
 from .jit import flush_stale, jit_inline
+from .rodas import UROUND
 
-__all__ = ["JACOBIAN_COST", "hydraulic_jacobian", "mechanics"]
+__all__ = ["JACOBIAN_COST", "hydraulic_jacobian", "hydraulic_time_derivative", "mechanics"]
 
 #: the states the accelerations are differenced over (the spools do not enter eq. (1))
 _MECH_COLUMNS = (kn.TILT, kn.Q4, kn.Q5, kn.W, kn.V4, kn.V5, kn.PBI, kn.PBO, kn.PSI, kn.PSO)
@@ -123,6 +126,35 @@ def hydraulic_jacobian(t: float, y: np.ndarray, P: kn.ModelParams, S: np.ndarray
             J[ipo, j] = (dpo - f0[ipo]) / d
             J[i_s, j] = (ds - f0[i_s]) / d
     return JACOBIAN_COST
+
+
+@jit_inline
+def hydraulic_time_derivative(t: float, y: np.ndarray, P: kn.ModelParams, S: np.ndarray,
+                              f0: np.ndarray, fd: np.ndarray, ft: np.ndarray) -> int:
+    """``ft`` (12) = df/dt of :func:`.kernels.rhs` at ``(t, y)``: RODAS's forward difference.
+
+    Time enters the right-hand side through the spool commands alone, and they only through
+    the spool rates ``(u - s) / tau_spool`` (eq. (16)): the other rows of ``rhs(t + delt, y)``
+    are those of ``f0``, their difference exactly 0. So only the two spool rows are
+    evaluated, as :func:`.hydraulics.circuit_rates` writes them, with the increment of
+    :func:`.rodas.dense_time_derivative`: the same numbers without a right-hand side (cost 0;
+    ``fd`` unused, the signature is :func:`.rodas.run`'s).
+    """
+    delt = math.sqrt(UROUND * max(1e-5, abs(t)))
+    for i in range(y.shape[0]):
+        ft[i] = 0.0
+    for c in range(2):
+        if c == 0:
+            o, i_s, tau_spool = kn.S_BOOM, kn.SB, P.boom.valve.tau_spool
+        else:
+            o, i_s, tau_spool = kn.S_STICK, kn.SS, P.stick.valve.tau_spool
+        u = kn.command(S, o, t + delt)
+        if u > 1.0:
+            u = 1.0
+        elif u < -1.0:
+            u = -1.0
+        ft[i_s] = ((u - y[i_s]) / tau_spool - f0[i_s]) / delt
+    return 0
 
 
 flush_stale()

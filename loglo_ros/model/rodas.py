@@ -54,6 +54,7 @@ __all__ = [
     "N_STATS",
     "dense_at",
     "dense_jacobian",
+    "dense_time_derivative",
     "DenseSteps",
     "Rodas",
     "dense_many",
@@ -237,6 +238,33 @@ def dense_jacobian(fun: Any) -> Any:
     return _dense
 
 
+_TIME_DERIVATIVES: dict[Any, Any] = {}
+
+
+def dense_time_derivative(fun: Any) -> Any:
+    """A compiled ``tder(t, y, P, S, f0, fd, ft) -> cost`` of ``fun`` by one forward difference.
+
+    ``ft = (fun(t + delt, y) - f0) / delt`` with ``delt = sqrt(uround max(1e-5, |t|))`` (s),
+    ``f0 = fun(t, y)``, ``fd`` scratch (n); the cost is one evaluation. Bound at compile time
+    as :func:`dense_jacobian` (one function per ``fun``, remembered).
+    """
+    tder = _TIME_DERIVATIVES.get(fun)
+    if tder is not None:
+        return tder
+
+    @nb.njit  # not cached: specialised on ``fun`` (see run)
+    def _forward(t: float, y: np.ndarray, P: Any, S: np.ndarray, f0: np.ndarray,
+                 fd: np.ndarray, ft: np.ndarray) -> int:
+        delt = math.sqrt(UROUND * max(1e-5, abs(t)))
+        fun(t + delt, y, P, S, fd)
+        for i in range(y.shape[0]):
+            ft[i] = (fd[i] - f0[i]) / delt
+        return 1
+
+    _TIME_DERIVATIVES[fun] = _forward
+    return _forward
+
+
 @nb.njit(cache=True)
 def _crossed(direction: float, a: float, b: float) -> bool:
     """Tell whether a guard went from ``a`` to ``b`` across zero in ``direction``.
@@ -253,7 +281,8 @@ def _crossed(direction: float, a: float, b: float) -> bool:
 
 
 @nb.njit  # not cached: see below
-def run(fun: Any, gfun: Any, jfun: Any, y: np.ndarray, P: Any, S: np.ndarray, st: np.ndarray,
+def run(fun: Any, gfun: Any, jfun: Any, tfun: Any, y: np.ndarray, P: Any, S: np.ndarray,
+        st: np.ndarray,
         t_bound: float, t_stop: float, rtol: float, atol: np.ndarray, max_step: float,
         nonautonomous: bool, gdir: np.ndarray, g_old: np.ndarray,
         buf_t: np.ndarray, buf_y0: np.ndarray, buf_y1: np.ndarray, buf_h2: np.ndarray,
@@ -268,7 +297,9 @@ def run(fun: Any, gfun: Any, jfun: Any, y: np.ndarray, P: Any, S: np.ndarray, st
     that writes ``J = df/dy`` at ``(t, y)`` (``f0 = fun(t, y)``; ``delt``: the increment of
     each state for forward differences) and returns its cost in ``fun`` evaluations:
     :func:`dense_jacobian` of ``fun`` (one ``fun`` per state), or one that knows the coupling
-    (:mod:`.jacobian`).
+    (:mod:`.jacobian`). ``tfun``: a compiled ``tfun(t, y, P, S, f0, fd, ft) -> cost`` that
+    writes ``ft = df/dt`` at ``(t, y)`` when ``nonautonomous`` (``fd``: scratch):
+    :func:`dense_time_derivative` of ``fun``, or one that knows where time enters.
     Steps are written to the buffers from row 0. Returns
     ``(steps written, status)``; on GUARD the last row is the step with the crossing and
     ``y``/``st[ST_T]`` are at its end.
@@ -318,11 +349,7 @@ def run(fun: Any, gfun: Any, jfun: Any, y: np.ndarray, P: Any, S: np.ndarray, st
         st[ST_NFEV] += jfun(t, y, P, S, f0, dl, J) + 1
         st[ST_NJAC] += 1
         if nonautonomous:
-            delt = math.sqrt(UROUND * max(1e-5, abs(t)))
-            fun(t + delt, y, P, S, fd)
-            for i in range(n):
-                ft[i] = (fd[i] - f0[i]) / delt
-            st[ST_NFEV] += 1
+            st[ST_NFEV] += tfun(t, y, P, S, f0, fd, ft)
         else:
             for i in range(n):
                 ft[i] = 0.0
@@ -513,6 +540,7 @@ class Rodas:
         self.fun = fun
         self.gfun = gfun
         self.jac = dense_jacobian(fun) if jac is None else jac
+        self.tder = dense_time_derivative(fun)
         self._run = compiled_run
         self.n = n
         self.rtol = float(rtol)
@@ -593,7 +621,7 @@ class Rodas:
                 self.atol, self.max_step, self.nonautonomous, self.gdir, self.g_old,
                 self.buf_t, self.buf_y0, self.buf_y1, self.buf_h2, self.buf_h3)
         out = (self._run(*args) if self._run is not None
-               else run(self.fun, self.gfun, self.jac, *args))
+               else run(self.fun, self.gfun, self.jac, self.tder, *args))
         return int(out[0]), int(out[1])
 
 
