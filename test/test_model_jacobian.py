@@ -117,6 +117,25 @@ def test_the_structured_jacobian_equals_dense_forward_differences(machine, param
                                f"{J[bad]} vs {Jd[bad]}")
 
 
+CIRCUIT_ROWS = [kn.PBI, kn.PBO, kn.SB, kn.PSI, kn.PSO, kn.SS]
+
+
+@pytest.mark.parametrize("code", CODES)
+def test_the_circuit_rows_equal_dense_forward_differences_bit_for_bit(machine, params, code):
+    # each circuit column is the dense difference's own numbers (the supply solve reused only
+    # where it would give the same P_s): exact, rough draws past relief, below tank, in the
+    # overlap band, both spool directions
+    dense = dense_jacobian(kn.rhs)
+    for P, S, t, y in _draws(machine, params, code, 30 + code, smooth=False):
+        f0 = np.empty(12)
+        kn.rhs(t, y, P, S, f0)
+        Jd = np.empty((12, 12))
+        dense(t, y.copy(), P, S, f0, _increments(y), Jd)
+        J = _structured(t, y, P, S)
+        assert np.array_equal(J[CIRCUIT_ROWS], Jd[CIRCUIT_ROWS]), (
+            code, np.argwhere(J[CIRCUIT_ROWS] != Jd[CIRCUIT_ROWS]).tolist())
+
+
 @pytest.mark.parametrize("code", CODES)
 def test_the_spool_rows_time_derivative_equals_the_dense_forward_difference(machine, params,
                                                                            code):

@@ -335,6 +335,22 @@ def valve_areas(v: ValveRec, s: float) -> tuple[float, float, float, float, floa
     return 0.0, 0.0, ai, ao, ae
 
 
+@jit_inline
+def supply_bracket_low(P_t: float, P_i: float, P_o: float) -> float:
+    """The lower end (Pa) of :func:`supply_pressure`'s bracket: ``min(P_t, P_i, P_o)``.
+
+    A chamber pressure whose path from the supply is closed (``a_PA`` or ``a_PB`` 0) enters
+    eq. (12)'s solve through this bracket only: where a change of it leaves this value, the
+    solve gives the same ``P_s`` (:mod:`.jacobian` reuses it).
+    """
+    lo = P_t
+    if P_i < lo:
+        lo = P_i
+    if P_o < lo:
+        lo = P_o
+    return lo
+
+
 @jit
 def supply_pressure(h: SupplyRec, a_PA: float, a_PB: float, a_e: float,
                     P_i: float, P_o: float) -> float:
@@ -351,11 +367,7 @@ def supply_pressure(h: SupplyRec, a_PA: float, a_PB: float, a_e: float,
     Q = h.Q_pump
     crack = h.relief_crack
     g_rv = Q / (h.P_relief - crack)
-    lo = Pt
-    if P_i < lo:
-        lo = P_i
-    if P_o < lo:
-        lo = P_o
+    lo = supply_bracket_low(Pt, P_i, P_o)
     hi = h.P_relief
     # initial guess: turbulent drop over all open paths from their area-weighted pressure
     asum = a_e + a_PA + a_PB

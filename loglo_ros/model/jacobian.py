@@ -28,7 +28,13 @@ import math
 import numpy as np
 
 from . import kernels as kn
-from .hydraulics import circuit_rates, circuit_rates_at, supply_pressure, valve_areas
+from .hydraulics import (
+    circuit_rates,
+    circuit_rates_at,
+    supply_bracket_low,
+    supply_pressure,
+    valve_areas,
+)
 from .jit import flush_stale, jit_inline
 from .rodas import UROUND
 
@@ -107,17 +113,26 @@ def hydraulic_jacobian(t: float, y: np.ndarray, P: kn.ModelParams, S: np.ndarray
             u = kn.command(S, kn.S_STICK, t)
         q, v, s, pi, po = y[iq], y[iv], y[i_s], y[ipi], y[ipo]
         # the valve's areas and the supply pressure (eq. (12)) read the spool and the two
-        # pressures only: solved once here for the angle and rate columns
+        # pressures only: solved once here for the angle and rate columns, and for a
+        # pressure whose supply path is closed while the solve's bracket stays put
+        # (hydraulics.supply_bracket_low): the same P_s as solving again
         a_PA, a_BT, a_PB, a_AT, a_e = valve_areas(rec.valve, s)
         P_s = supply_pressure(P.supply, a_PA, a_PB, a_e, pi, po)
+        lo = supply_bracket_low(P.supply.P_tank, pi, po)
         for k in range(5):
             j = iq if k == 0 else (iv if k == 1 else (i_s if k == 2 else (ipi if k == 3
                                                                             else ipo)))
             d = delt[j]
-            if k < 2:
+            same_supply = k < 2 or (
+                k == 3 and not a_PA > 0.0
+                and supply_bracket_low(P.supply.P_tank, pi + d, po) == lo) or (
+                k == 4 and not a_PB > 0.0
+                and supply_bracket_low(P.supply.P_tank, pi, po + d) == lo)
+            if same_supply:
                 dpi, dpo, ds, _, _ = circuit_rates_at(
-                    P.supply, rec, q + d if k == 0 else q, v + d if k == 1 else v, s, pi, po,
-                    u, a_PA, a_BT, a_PB, a_AT, P_s)
+                    P.supply, rec, q + d if k == 0 else q, v + d if k == 1 else v, s,
+                    pi + d if k == 3 else pi, po + d if k == 4 else po, u, a_PA, a_BT, a_PB,
+                    a_AT, P_s)
             else:
                 dpi, dpo, ds, _, _ = circuit_rates(
                     P.supply, rec, q, v, s + d if k == 2 else s, pi + d if k == 3 else pi,
