@@ -204,3 +204,20 @@ def test_sampling_a_whole_run_gives_the_columns_of_advance_to(machine, name, met
         assert np.array_equal(cols[f], np.array([getattr(r, f) for r in rows])), f
     assert a.t == b.t == times[-1]
     assert a.advance_to(sc.duration).base_tilt == b.advance_to(sc.duration).base_tilt
+
+
+
+def test_sampling_reuses_each_launched_segments_commands_exactly(machine):
+    # CompiledModel.sample takes a piece's command polynomials from the segment launched at
+    # the piece's start instead of re-expanding the schedules: they must be the same array
+    from loglo_ros.model.modes import phase_code, segment_from_inputs
+
+    sc = load_scenario(data_path("scenarios", "paper_case1_horizontal.yaml"))
+    sim = build_simulator(sc, machine)
+    sim.run_ahead_to(sc.duration)
+    sim.sample([k / 20.0 for k in range(int(sc.duration * 20.0) + 1)])
+    phase_of = {phase_code(p): p for p in (Phase.STABLE, Phase.TIP_FRONT, Phase.TIP_REAR)}
+    kept = sim._compiled_model()._S_cmd
+    assert len(kept) > 10
+    for (code, t0, _), (inp, S) in kept.items():
+        assert np.array_equal(S, segment_from_inputs(phase_of[code], t0, inp, ())), t0

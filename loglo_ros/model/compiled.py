@@ -89,6 +89,10 @@ _outputs = direct(kernels.outputs)
 _sample_steps = direct(sample_steps)
 
 
+#: segments whose commands :class:`CompiledModel` keeps for sampling (a live run forgets)
+_S_CMD_KEEP = 256
+
+
 class CompiledModel:
     """The compiled model of one Simulator: packed parameters per payload, the RODAS solver.
 
@@ -107,6 +111,9 @@ class CompiledModel:
         self._g = np.empty(0)
         self._g_key: tuple[float, bytes, int] | None = None
         self._S_out: dict[int, np.ndarray] = {}
+        # the commands of each launched segment (no triggers), for sampling its pieces:
+        # (phase code, t0, id(inputs)) -> (inputs, S)
+        self._S_cmd: dict[tuple[int, float, int], tuple[Inputs, np.ndarray]] = {}
 
     def params(self, payload_mass: float) -> kernels.ModelParams:
         """The :class:`~.kernels.ModelParams` for ``payload_mass`` (kg), the plant's cache."""
@@ -120,6 +127,11 @@ class CompiledModel:
         a command ramps within it (a command polynomial has a term beyond the constant).
         """
         S = segment_from_inputs(phase, t, inp, triggers)
+        if len(self._S_cmd) >= _S_CMD_KEEP:
+            self._S_cmd.clear()
+        # segment_from_inputs(phase, t, inp, ()): the same phase and commands, no trigger
+        self._S_cmd[(phase_code(phase), float(t), id(inp))] = (
+            inp, np.concatenate((S[:kernels.S_N_TRIG], np.zeros(1))))
         ramps = (S[kernels.S_BOOM + 1:kernels.S_BOOM + 6],
                  S[kernels.S_STICK + 1:kernels.S_STICK + 6])
         return S, bool(any(r.any() for r in ramps))
@@ -154,7 +166,9 @@ class CompiledModel:
 
         ``phase`` and ``inp``: the piece's; returns (len(ts), len(SAMPLE_COLUMNS)).
         """
-        S = segment_from_inputs(phase, t0, inp, ())
+        hit = self._S_cmd.get((phase_code(phase), float(t0), id(inp)))
+        S = hit[1] if hit is not None and hit[0] is inp else segment_from_inputs(
+            phase, t0, inp, ())
         out = np.empty((ts.shape[0], len(SAMPLE_COLUMNS)))
         _sample_steps(np.ascontiguousarray(ts, dtype=float), float(t0), float(t1), sol.t,
                       sol.y0, sol.y1, sol.h2, sol.h3, self.params(inp.payload_mass), S, out)
