@@ -434,7 +434,7 @@ def circuit_rates(h: SupplyRec, p: CircuitRec, q: float, qdot: float, s: float, 
     return circuit_rates_at(h, p, q, qdot, s, P_i, P_o, u, a_PA, a_BT, a_PB, a_AT, P_s)
 
 
-@jit_inline
+@jit
 def circuit_rates_at(h: SupplyRec, p: CircuitRec, q: float, qdot: float, s: float, P_i: float,
                   P_o: float, u: float, a_PA: float, a_BT: float, a_PB: float, a_AT: float,
                   P_s: float) -> tuple[float, float, float, float, float]:
