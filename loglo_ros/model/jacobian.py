@@ -44,7 +44,9 @@ __all__ = ["JACOBIAN_COST", "hydraulic_jacobian", "hydraulic_time_derivative", "
 _MECH_COLUMNS = (kn.TILT, kn.Q4, kn.Q5, kn.W, kn.V4, kn.V5, kn.PBI, kn.PBO, kn.PSI, kn.PSO)
 
 #: what one :func:`hydraulic_jacobian` costs, in right-hand-side evaluations (ten circuit
-#: evaluations, two per right-hand side; the mechanics are an order of magnitude cheaper)
+#: evaluations, two per right-hand side; the mechanics are an order of magnitude cheaper).
+#: With the supply solve reused (six solves instead of ten) it measures ~4.5; still counted
+#: as 5 so that the evaluation counts stay comparable with the benchmarks before
 JACOBIAN_COST = 5
 
 
