@@ -24,6 +24,7 @@ from loglo_ros.paths import default_machine_file
 CASES = [(0.0, 0.0), (5000.0, 0.0), (0.0, math.radians(-20.0)), (5000.0, math.radians(-20.0))]
 CODES = [kn.STABLE, kn.TIP_FRONT, kn.TIP_REAR]
 N_PER_CASE = 12
+CIRCUIT_ROWS = [kn.PBI, kn.PBO, kn.SB, kn.PSI, kn.PSO, kn.SS]
 
 
 @pytest.fixture(scope="module")
@@ -115,23 +116,9 @@ def test_the_structured_jacobian_equals_dense_forward_differences(machine, param
         bad = np.abs(J - Jd) > 1e-9 * scale
         assert not bad.any(), (f"phase {code}: entries {np.argwhere(bad).tolist()} differ: "
                                f"{J[bad]} vs {Jd[bad]}")
-
-
-CIRCUIT_ROWS = [kn.PBI, kn.PBO, kn.SB, kn.PSI, kn.PSO, kn.SS]
-
-
-@pytest.mark.parametrize("code", CODES)
-def test_the_circuit_rows_equal_dense_forward_differences_bit_for_bit(machine, params, code):
-    # each circuit column is the dense difference's own numbers (the supply solve reused only
-    # where it would give the same P_s): exact, rough draws past relief, below tank, in the
-    # overlap band, both spool directions
-    dense = dense_jacobian(kn.rhs)
-    for P, S, t, y in _draws(machine, params, code, 30 + code, smooth=False):
-        f0 = np.empty(12)
-        kn.rhs(t, y, P, S, f0)
-        Jd = np.empty((12, 12))
-        dense(t, y.copy(), P, S, f0, _increments(y), Jd)
-        J = _structured(t, y, P, S)
+        # the circuit rows are the dense difference's own numbers (the supply solve reused
+        # only where it gives the same P_s): bit for bit, past relief, below tank, in the
+        # overlap band, both spool directions
         assert np.array_equal(J[CIRCUIT_ROWS], Jd[CIRCUIT_ROWS]), (
             code, np.argwhere(J[CIRCUIT_ROWS] != Jd[CIRCUIT_ROWS]).tolist())
 

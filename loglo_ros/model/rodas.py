@@ -37,6 +37,7 @@ or ``t_bound``, or when the step buffer is full. All steps are kept in the calle
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any
 
@@ -204,9 +205,7 @@ def initial_step(fun: Any, t: float, y: np.ndarray, P: Any, S: np.ndarray, rtol:
     return h if h < h_max else h_max
 
 
-_DENSE_JACOBIANS: dict[Any, Any] = {}
-
-
+@functools.cache
 def dense_jacobian(fun: Any) -> Any:
     """A compiled ``jac(t, y, P, S, f0, delt, J) -> cost`` of ``fun`` by dense differences.
 
@@ -216,10 +215,6 @@ def dense_jacobian(fun: Any) -> Any:
     ``fun``, remembered), so :func:`run` calls a Jacobian of the same signature whatever
     the problem.
     """
-    jac = _DENSE_JACOBIANS.get(fun)
-    if jac is not None:
-        return jac
-
     @nb.njit  # not cached: specialised on ``fun`` (see run)
     def _dense(t: float, y: np.ndarray, P: Any, S: np.ndarray, f0: np.ndarray,
                delt: np.ndarray, J: np.ndarray) -> int:
@@ -234,13 +229,10 @@ def dense_jacobian(fun: Any) -> Any:
             y[j] = ysafe
         return n
 
-    _DENSE_JACOBIANS[fun] = _dense
     return _dense
 
 
-_TIME_DERIVATIVES: dict[Any, Any] = {}
-
-
+@functools.cache
 def dense_time_derivative(fun: Any) -> Any:
     """A compiled ``tder(t, y, P, S, f0, fd, ft) -> cost`` of ``fun`` by one forward difference.
 
@@ -248,10 +240,6 @@ def dense_time_derivative(fun: Any) -> Any:
     ``f0 = fun(t, y)``, ``fd`` scratch (n); the cost is one evaluation. Bound at compile time
     as :func:`dense_jacobian` (one function per ``fun``, remembered).
     """
-    tder = _TIME_DERIVATIVES.get(fun)
-    if tder is not None:
-        return tder
-
     @nb.njit  # not cached: specialised on ``fun`` (see run)
     def _forward(t: float, y: np.ndarray, P: Any, S: np.ndarray, f0: np.ndarray,
                  fd: np.ndarray, ft: np.ndarray) -> int:
@@ -261,7 +249,6 @@ def dense_time_derivative(fun: Any) -> Any:
             ft[i] = (fd[i] - f0[i]) / delt
         return 1
 
-    _TIME_DERIVATIVES[fun] = _forward
     return _forward
 
 
