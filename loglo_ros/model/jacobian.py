@@ -23,19 +23,30 @@ forward difference the dense Jacobian would take, restricted to the rows that ca
 states of every phase (a missed coupling fails there).
 """
 
+import math
+
 import numpy as np
 
 from . import kernels as kn
-from .hydraulics import circuit_rates
+from .hydraulics import (
+    circuit_rates,
+    circuit_rates_at,
+    supply_bracket_low,
+    supply_pressure,
+    valve_areas,
+)
 from .jit import flush_stale, jit_inline
+from .rodas import UROUND
 
-__all__ = ["JACOBIAN_COST", "hydraulic_jacobian", "mechanics"]
+__all__ = ["JACOBIAN_COST", "hydraulic_jacobian", "hydraulic_time_derivative", "mechanics"]
 
 #: the states the accelerations are differenced over (the spools do not enter eq. (1))
 _MECH_COLUMNS = (kn.TILT, kn.Q4, kn.Q5, kn.W, kn.V4, kn.V5, kn.PBI, kn.PBO, kn.PSI, kn.PSO)
 
 #: what one :func:`hydraulic_jacobian` costs, in right-hand-side evaluations (ten circuit
-#: evaluations, two per right-hand side; the mechanics are an order of magnitude cheaper)
+#: evaluations, two per right-hand side; the mechanics are an order of magnitude cheaper).
+#: With the supply solve reused (six solves instead of ten) it measures ~4.5; still counted
+#: as 5 so that the evaluation counts stay comparable with the benchmarks before
 JACOBIAN_COST = 5
 
 
@@ -103,17 +114,64 @@ def hydraulic_jacobian(t: float, y: np.ndarray, P: kn.ModelParams, S: np.ndarray
             iq, iv, i_s, ipi, ipo = kn.Q5, kn.V5, kn.SS, kn.PSI, kn.PSO
             u = kn.command(S, kn.S_STICK, t)
         q, v, s, pi, po = y[iq], y[iv], y[i_s], y[ipi], y[ipo]
+        # the valve's areas and the supply pressure (eq. (12)) read the spool and the two
+        # pressures only: solved once here for the angle and rate columns, and for a
+        # pressure whose supply path is closed while the solve's bracket stays put
+        # (hydraulics.supply_bracket_low): the same P_s as solving again
+        a_PA, a_BT, a_PB, a_AT, a_e = valve_areas(rec.valve, s)
+        P_s = supply_pressure(P.supply, a_PA, a_PB, a_e, pi, po)
+        lo = supply_bracket_low(P.supply.P_tank, pi, po)
         for k in range(5):
             j = iq if k == 0 else (iv if k == 1 else (i_s if k == 2 else (ipi if k == 3
                                                                             else ipo)))
             d = delt[j]
-            dpi, dpo, ds, _, _ = circuit_rates(
-                P.supply, rec, q + d if k == 0 else q, v + d if k == 1 else v,
-                s + d if k == 2 else s, pi + d if k == 3 else pi, po + d if k == 4 else po, u)
+            same_supply = k < 2 or (
+                k == 3 and not a_PA > 0.0
+                and supply_bracket_low(P.supply.P_tank, pi + d, po) == lo) or (
+                k == 4 and not a_PB > 0.0
+                and supply_bracket_low(P.supply.P_tank, pi, po + d) == lo)
+            if same_supply:
+                dpi, dpo, ds, _, _ = circuit_rates_at(
+                    P.supply, rec, q + d if k == 0 else q, v + d if k == 1 else v, s,
+                    pi + d if k == 3 else pi, po + d if k == 4 else po, u, a_PA, a_BT, a_PB,
+                    a_AT, P_s)
+            else:
+                dpi, dpo, ds, _, _ = circuit_rates(
+                    P.supply, rec, q, v, s + d if k == 2 else s, pi + d if k == 3 else pi,
+                    po + d if k == 4 else po, u)
             J[ipi, j] = (dpi - f0[ipi]) / d
             J[ipo, j] = (dpo - f0[ipo]) / d
             J[i_s, j] = (ds - f0[i_s]) / d
     return JACOBIAN_COST
+
+
+@jit_inline
+def hydraulic_time_derivative(t: float, y: np.ndarray, P: kn.ModelParams, S: np.ndarray,
+                              f0: np.ndarray, fd: np.ndarray, ft: np.ndarray) -> int:
+    """``ft`` (12) = df/dt of :func:`.kernels.rhs` at ``(t, y)``: RODAS's forward difference.
+
+    Time enters the right-hand side through the spool commands alone, and they only through
+    the spool rates ``(u - s) / tau_spool`` (eq. (16)): the other rows of ``rhs(t + delt, y)``
+    are those of ``f0``, their difference exactly 0. So only the two spool rows are
+    evaluated, as :func:`.hydraulics.circuit_rates` writes them, with the increment of
+    :func:`.rodas.dense_time_derivative`: the same numbers without a right-hand side (cost 0;
+    ``fd`` unused, the signature is :func:`.rodas.run`'s).
+    """
+    delt = math.sqrt(UROUND * max(1e-5, abs(t)))
+    for i in range(y.shape[0]):
+        ft[i] = 0.0
+    for c in range(2):
+        if c == 0:
+            o, i_s, tau_spool = kn.S_BOOM, kn.SB, P.boom.valve.tau_spool
+        else:
+            o, i_s, tau_spool = kn.S_STICK, kn.SS, P.stick.valve.tau_spool
+        u = kn.command(S, o, t + delt)
+        if u > 1.0:
+            u = 1.0
+        elif u < -1.0:
+            u = -1.0
+        ft[i_s] = ((u - y[i_s]) / tau_spool - f0[i_s]) / delt
+    return 0
 
 
 flush_stale()
