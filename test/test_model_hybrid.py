@@ -246,6 +246,28 @@ def test_payload_drop_is_an_event_and_changes_the_state(machine):
     assert max(s.boom_angle for s in states) > D(40) + 1e-3
 
 
+@pytest.mark.parametrize("hydraulics", [True, False])
+def test_a_timed_payload_event_applies_at_its_own_time_with_no_schedule(machine, hydraulics):
+    # the arm at rest, neutral valves, no command breakpoint: the running segment was
+    # launched before the event was added and once ran past it, the payload never applied
+    sim = Simulator(machine, boom_angle=D(20), stick_angle=D(-90), payload_mass=0.0,
+                    hydraulics=hydraulics)
+    sim.add_payload_event(1.0, 3000.0)
+    assert sim.advance_to(0.9).payload_mass == 0.0
+    s = sim.advance_to(1.5)
+    assert s.payload_mass == 3000.0
+    events = [e for e in s.events if e.kind == "payload"]
+    assert len(events) == 1 and events[0].t == pytest.approx(1.0, abs=1e-12)
+
+
+def test_a_timed_payload_event_before_the_next_breakpoint_is_not_late(machine):
+    sim = Simulator(machine, boom_angle=D(20), stick_angle=D(-90), payload_mass=0.0)
+    sim.set_command_schedule("boom", Schedule((0.0, 3.0), (0.0, 0.0), "step"))
+    sim.add_payload_event(1.0, 2000.0)
+    events = [e for e in sim.advance_to(2.0).events if e.kind == "payload"]
+    assert len(events) == 1 and events[0].t == pytest.approx(1.0, abs=1e-12)
+
+
 def test_state_fields_are_finite_floats(machine):
     sim = Simulator(machine, boom_angle=D(40), stick_angle=D(-110), payload_mass=2000.0)
     sim.set_command(boom=0.8)

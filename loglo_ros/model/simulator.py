@@ -272,6 +272,7 @@ class Simulator:
         self._reported = 0
         self.nfev = 0
         self._last_h: float | None = None
+        self._seg_bound = math.inf   # where the running segment was launched to end (s)
         self._begin_segment(self._t, self._y, self._phase, check_entry=True)
 
     # -- public API ------------------------------------------------------------------------
@@ -359,6 +360,10 @@ class Simulator:
         self._timed_payload.append((float(t), float(mass)))
         self._timed_payload.sort()
         self._add_breaks((float(t),))
+        if float(t) < self._seg_bound:
+            # the running segment was launched to end past ``t``: cut it now, so that it
+            # stops at ``t`` (before, the event waited for the next breakpoint, or for ever)
+            self._restart_here()
 
     def add_trigger(self, trigger: Trigger) -> None:
         """Arm a once-only state trigger (scenario.Trigger)."""
@@ -633,6 +638,7 @@ class Simulator:
         self._y = y
         if phase in (Phase.OVERTURNED, Phase.BOTH_LIFT):
             self._solver = None
+            self._seg_bound = math.inf
             self._pieces.append(_Piece(t, math.inf, phase, self._inp, None, y.copy()))
             return
         for tb in list(self._breaks):
@@ -640,6 +646,7 @@ class Simulator:
                 self._breaks.remove(tb)
                 self._consumed_breaks.append(tb)
         t_bound = self._breaks[0] if self._breaks else t + 1.0e6
+        self._seg_bound = t_bound
         first_step = None
         if self._last_h is not None and self.tol.restart_step:
             # restart with the step size the last segment ended with (capped): saves the
