@@ -83,15 +83,28 @@ def test_fastdds_localhost_peer_needs_our_nodes_on_loopback_too_with_a_network_i
     _run(tmp_path, fastdds_peer, veth=True, node_env=node_env)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "Fast DDS 2.9.1 (Debian bookworm) aborts in its statistics module "
-    "(OutputTrafficManager.hpp:87 set_statistics_message_data: Assertion "
-    "'it != collection_.end()') with SUBNET discovery over a veth pair since monitor_node "
-    "reads the valve commands too (docs/runtime.md); strict: it fails once this works again"))
+#: Fast DDS 2.9.1's (Debian bookworm) assertion, seen with SUBNET on both sides since
+#: monitor_node reads the valve commands too (docs/runtime.md): some runs, not every run.
+FASTDDS_STATISTICS_ABORT = "OutputTrafficManager.hpp:87"
+
+
 def test_fastdds_and_our_nodes_talk_with_subnet_discovery_on_both_sides(tmp_path,
                                                                          fastdds_peer):
+    """Both ways with SUBNET on both sides, or the peer's own known abort (an xfail naming it).
+
+    The Fast DDS 2.9.1 peer sometimes aborts on an assertion in its statistics module; that
+    abort, and only it, is an expected failure: any other failure fails, and a run without
+    it is held to the full exchange.
+    """
     subnet = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"}
-    _run(tmp_path, fastdds_peer, veth=True, node_env=subnet, peer_env=subnet)
+    try:
+        _run(tmp_path, fastdds_peer, veth=True, node_env=subnet, peer_env=subnet)
+    except AssertionError as exc:
+        if FASTDDS_STATISTICS_ABORT not in str(exc):
+            raise
+        pytest.xfail("Fast DDS 2.9.1 (Debian bookworm) aborted in its statistics module "
+                     "(OutputTrafficManager.hpp:87 set_statistics_message_data: Assertion "
+                     "'it != collection_.end()'), not a refusal of our data (docs/runtime.md)")
 
 
 def test_fastdds_localhost_peer_and_our_default_nodes_see_nothing_of_each_other(
