@@ -61,16 +61,24 @@ def collect(paths: Iterable[str | Path]) -> list[Item]:
             raise FileNotFoundError(f"{p}: no such file or directory")
         if p.is_dir():
             out.extend(_walk(p))
-        elif p.suffix in (".yaml", ".yml"):
-            out.append(Item("scenario", p))
-        elif p.suffix == ".mcap":
-            out.append(Item("mcap", p))
-        elif p.name == "trajectory.csv":
-            out.append(Item("run_dir", p.parent))
-        else:
+            continue
+        item = _file_item(p)
+        if item is None:
             raise ValueError(f"{p}: not a scenario (.yaml), a recording (.mcap) or a run "
                              f"directory")
+        out.append(item)
     return out
+
+
+def _file_item(p: Path) -> Item | None:
+    """What file ``p`` is to the scorer (None: nothing it scores)."""
+    if p.suffix in (".yaml", ".yml"):
+        return Item("scenario", p)
+    if p.suffix == ".mcap":
+        return Item("mcap", p)
+    if p.name == "trajectory.csv":
+        return Item("run_dir", p.parent)
+    return None
 
 
 def _walk(d: Path) -> list[Item]:
@@ -78,12 +86,8 @@ def _walk(d: Path) -> list[Item]:
         return [Item("run_dir", d)]
     out: list[Item] = []
     for p in sorted(d.iterdir()):
-        if p.is_dir():
-            out.extend(_walk(p))
-        elif p.suffix in (".yaml", ".yml"):
-            out.append(Item("scenario", p))
-        elif p.suffix == ".mcap":
-            out.append(Item("mcap", p))
+        item = _walk(p) if p.is_dir() else [_file_item(p)]
+        out.extend(i for i in item if i is not None)
     return out
 
 
