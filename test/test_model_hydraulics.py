@@ -5,6 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 from loglo_ros.errors import ConfigError, ModelValidityError
 from loglo_ros.model.hydraulics import (
@@ -14,6 +15,7 @@ from loglo_ros.model.hydraulics import (
     circuit_flows,
     cylinder_kinematics,
     derivatives,
+    drop_for_flow,
     end_stop_force,
     hydraulic_stiffness,
     hydraulics_from_mapping,
@@ -22,6 +24,7 @@ from loglo_ros.model.hydraulics import (
     reg_root_slope,
     stall_torque,
     steady_state_pressures,
+    supply_pressure,
 )
 from loglo_ros.model.yamlio import load_yaml, loads_yaml
 
@@ -165,6 +168,79 @@ def test_pump_flow_equals_bypass_plus_cylinder_plus_relief_flows(hyd):
         assert total == pytest.approx(hyd.Q_pump, rel=1e-7)
         assert min(P_i, P_o, hyd.P_tank) <= fl.P_s <= hyd.P_relief
         assert fl.Q_PA >= 0 and fl.Q_PB >= 0 and fl.Q_relief >= 0   # check valves
+
+
+def test_drop_for_flow_inverts_the_regularised_root(hyd):
+    lam = hyd.dp_lam
+    for c in np.geomspace(1e-3, 1e5, 81):          # Pa^0.5: laminar through turbulent
+        d = drop_for_flow(c, lam)
+        assert reg_root(d, lam) == pytest.approx(c, rel=1e-14)
+    assert drop_for_flow(0.0, lam) == 0.0
+    # the two ends: linear (laminar) and the square of the flow (turbulent)
+    assert drop_for_flow(1e-3, lam) == pytest.approx(1e-3 * math.sqrt(lam), rel=1e-9)
+    assert drop_for_flow(1e5, lam) == pytest.approx(1e10, rel=1e-9)
+
+
+def _supply_balance(h, x, a_PA, a_PB, a_e, P_i, P_o):
+    """Eq. (12) written out term by term: pump flow minus what leaves the supply line (m^3/s)."""
+    lam = h.dp_lam
+    out = h.k * a_e * reg_root(x - h.P_tank, lam)
+    out += h.k * a_PA * reg_root(x - P_i, lam) if x > P_i else 0.0
+    out += h.k * a_PB * reg_root(x - P_o, lam) if x > P_o else 0.0
+    if x > h.relief_crack:
+        out += h.Q_pump * (x - h.relief_crack) / (h.P_relief - h.relief_crack)
+    return out - h.Q_pump
+
+
+def _supply_cases(hyd, rng, n):
+    """(a_PA, a_PB, a_e, P_i, P_o): random edges, many with the root just past a kink."""
+    v = hyd.boom.valve
+    a_max = max(v.a_i_max, v.a_o_max)
+    h = hyd.supply()
+    for i in range(n):
+        a_e = rng.choice([0.0, rng.uniform(0.02, 1.0) * v.a_e_neutral])
+        a_PA, a_PB = 0.0, 0.0
+        if rng.random() < 0.5:
+            a_PA = rng.uniform(0.01, 1.0) * a_max
+        else:
+            a_PB = rng.uniform(0.01, 1.0) * a_max
+        if a_e + a_PA + a_PB == 0.0:
+            continue
+        P_i, P_o = rng.uniform(-5e4, 2.8e7, 2)
+        if i % 2 and a_e > 0.0:
+            # the open chamber just below the bypass-only supply pressure: its load check
+            # opens a little below the root (where the old solve bisected)
+            alone = hyd.P_tank + drop_for_flow(h.Q_pump / (h.k * a_e), hyd.dp_lam)
+            p = alone * rng.uniform(0.7, 1.0)
+            P_i, P_o = (p, P_o) if a_PA > 0.0 else (P_i, p)
+        yield a_PA, a_PB, a_e, P_i, P_o
+
+
+def test_supply_pressure_solves_the_balance_to_rounding_near_every_kink(hyd):
+    """P_s to ~1e-15 relative: the Jacobian's finite differences move a pressure by ~1e-8
+    relative, so a solve stopped at 1e-9 (as bisection leaves it) shows up as noise there."""
+    h = hyd.supply()
+    rng = np.random.default_rng(12)
+    n = 0
+    for a_PA, a_PB, a_e, P_i, P_o in _supply_cases(hyd, rng, 600):
+        P_s = supply_pressure(h, a_PA, a_PB, a_e, P_i, P_o)
+        root = brentq(lambda x: _supply_balance(hyd, x, a_PA, a_PB, a_e, P_i, P_o),
+                      min(hyd.P_tank, P_i, P_o), hyd.P_relief, xtol=1e-12, rtol=8.9e-16)
+        assert P_s == pytest.approx(root, rel=2e-15, abs=1e-9), (a_PA, a_PB, a_e, P_i, P_o)
+        n += 1
+    assert n > 400
+
+
+def test_supply_pressure_of_the_bypass_alone_is_the_closed_form_drop(hyd):
+    h = hyd.supply()
+    for frac in (0.1, 0.5, 1.0):         # supply pressures 8.6, 0.6, 0.4 MPa: below the crack
+        a_e = frac * hyd.boom.valve.a_e_neutral
+        expect = hyd.P_tank + drop_for_flow(h.Q_pump / (h.k * a_e), hyd.dp_lam)
+        # neutral spool, and edges open onto chambers whose load checks stay shut
+        assert supply_pressure(h, 0.0, 0.0, a_e, 1e7, 1e7) == expect
+        assert supply_pressure(h, 1e-5, 0.0, a_e, expect * 1.001, 0.0 + 3e7) == expect
+        assert _supply_balance(hyd, expect, 0.0, 0.0, a_e, 1e7, 1e7) == pytest.approx(
+            0.0, abs=1e-15 * h.Q_pump)
 
 
 def test_rhs_agrees_with_flow_diagnostics_and_continuity(hyd):

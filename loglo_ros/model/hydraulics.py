@@ -351,6 +351,57 @@ def supply_bracket_low(P_t: float, P_i: float, P_o: float) -> float:
     return lo
 
 
+@jit_inline
+def drop_for_flow(c: float, dp_lam: float) -> float:
+    """The pressure drop ``d >= 0`` (Pa) with ``reg_root(d, dp_lam) = c`` for ``c >= 0`` (Pa^0.5).
+
+    ``d / (d^2 + lam^2)^(1/4) = c`` is ``d^4 = c^4 (d^2 + lam^2)``, a quadratic in ``d^2``:
+    ``d^2 = C^2 (1 + sqrt(1 + (2 lam / C)^2)) / 2`` with ``C = c^2`` (written so that no power
+    above the second is formed). The flow ``k a reg_root(d)`` of one orifice alone therefore
+    gives its drop in closed form (``c = Q / (k a)``).
+    """
+    C = c * c
+    if C == 0.0:
+        return 0.0
+    r = 2.0 * dp_lam / C
+    return C * math.sqrt(0.5 * (1.0 + math.sqrt(1.0 + r * r)))
+
+
+@jit_inline
+def _supply_guess(k: float, Q: float, a1: float, p1: float, a2: float, p2: float, a3: float,
+                  p3: float) -> float:
+    """A first ``P_s`` (Pa) for eq. (12)'s Newton iteration: the paths that are open at it.
+
+    ``(a_j, p_j)``: the open paths' areas (m^2) and the pressures behind them (Pa), in
+    increasing order of ``p_j`` (a closed path: ``a_j = 0``, ``p_j = inf``). With the ``m``
+    lowest open, the unregularised balance ``sum k a_j sqrt(x - p_j) = Q`` is approximated by
+    one drop over their area-weighted pressure; the first ``m`` whose ``x`` stays below the
+    next path's pressure is the guess, and where ``x`` falls below its own highest ``p_m``
+    (that path barely open: the others carry nearly all the flow at ``p_m``), the drop of
+    ``p_m``'s path alone for what the others leave at ``p_m``.
+    """
+    asum = a1
+    apsum = a1 * p1
+    x = p1 + (Q / (k * a1)) ** 2
+    if x <= p2 or a2 == 0.0:
+        return x
+    asum += a2
+    apsum += a2 * p2
+    x = apsum / asum + (Q / (k * asum)) ** 2
+    if x < p2:
+        rest = Q - k * a1 * math.sqrt(p2 - p1)
+        return p2 + (rest / (k * a2)) ** 2 if rest > 0.0 else p2
+    if x <= p3 or a3 == 0.0:
+        return x
+    asum += a3
+    apsum += a3 * p3
+    x = apsum / asum + (Q / (k * asum)) ** 2
+    if x < p3:
+        rest = Q - k * (a1 * math.sqrt(p3 - p1) + a2 * math.sqrt(p3 - p2))
+        return p3 + (rest / (k * a3)) ** 2 if rest > 0.0 else p3
+    return x
+
+
 @jit
 def supply_pressure(h: SupplyRec, a_PA: float, a_PB: float, a_e: float,
                     P_i: float, P_o: float) -> float:
@@ -359,7 +410,14 @@ def supply_pressure(h: SupplyRec, a_PA: float, a_PB: float, a_e: float,
     ``Q_pump = k a_e root(P_s - P_t) + k a_PA root+(P_s - P_i) + k a_PB root+(P_s - P_o)
     + Q_relief(P_s)``, with ``root+`` the load-check valve (zero for negative drop). The
     function is increasing in ``P_s``, negative at ``min(P_t, P_i, P_o)`` and >= 0 at
-    ``P_relief``, so a bracketed Newton iteration always converges.
+    ``P_relief``, so a bracketed Newton iteration always converges. It is concave between its
+    kinks (a load-check valve opening at ``P_i`` or ``P_o``, the relief cracking), where its
+    slope jumps up: a Newton step that would cross a kink stops on it, so the iteration works
+    on the one smooth piece that holds the root and converges there without bisecting.
+
+    Where one path alone carries the pump flow below the relief's cracking pressure (the
+    bypass with the edges to the cylinder closed or their load checks shut, or one edge with
+    the bypass closed), :func:`drop_for_flow` gives the root in closed form.
     """
     k = h.k
     lam = h.dp_lam
@@ -367,19 +425,33 @@ def supply_pressure(h: SupplyRec, a_PA: float, a_PB: float, a_e: float,
     Q = h.Q_pump
     crack = h.relief_crack
     g_rv = Q / (h.P_relief - crack)
+    if a_e + a_PA + a_PB <= 0.0:
+        return crack + Q / g_rv  # dead-headed: all flow over the relief (= P_relief)
+    # the open paths in increasing order of the pressure behind them (closed: area 0, p inf)
+    a1, p1 = (a_e, Pt) if a_e > 0.0 else (0.0, math.inf)
+    a2, p2 = (a_PA, P_i) if a_PA > 0.0 else (0.0, math.inf)
+    a3, p3 = (a_PB, P_o) if a_PB > 0.0 else (0.0, math.inf)
+    if p2 < p1:
+        a1, p1, a2, p2 = a2, p2, a1, p1
+    if p3 < p2:
+        a2, p2, a3, p3 = a3, p3, a2, p2
+        if p2 < p1:
+            a1, p1, a2, p2 = a2, p2, a1, p1
+    # one path alone: exact where the others are shut at its root. A load check above the
+    # root passes nothing; the bypass (no check valve) would pass back-flow below P_tank, so
+    # it must be the lowest path or closed.
+    x = p1 + drop_for_flow(Q / (k * a1), lam)
+    if x <= p2 and x <= crack and (a_e == 0.0 or p1 == Pt):
+        return x
     lo = supply_bracket_low(Pt, P_i, P_o)
     hi = h.P_relief
-    # initial guess: turbulent drop over all open paths from their area-weighted pressure
-    asum = a_e + a_PA + a_PB
-    if asum > 0.0:
-        x = (a_e * Pt + a_PA * P_i + a_PB * P_o) / asum + (Q / (k * asum)) ** 2
-        if x >= hi:
-            x = hi  # on the relief: f >= 0 there and the slope is at least g_rv
-        elif x <= lo:
-            x = 0.5 * (lo + hi)
-    else:
-        return crack + Q / g_rv  # dead-headed: all flow over the relief (= P_relief)
+    x = _supply_guess(k, Q, a1, p1, a2, p2, a3, p3)
+    if x >= hi:
+        x = hi  # on the relief: f >= 0 there and the slope is at least g_rv
+    elif x <= lo:
+        x = 0.5 * (lo + hi)
     for _ in range(60):
+        # f and its right-hand slope (a load check or the relief exactly at x counts as open)
         d = x - Pt
         w = d * d + lam * lam
         w4 = math.sqrt(math.sqrt(w))
@@ -387,21 +459,21 @@ def supply_pressure(h: SupplyRec, a_PA: float, a_PB: float, a_e: float,
         df = a_e * (0.5 * d * d + lam * lam) / (w * w4)
         if a_PA > 0.0:
             d = x - P_i
-            if d > 0.0:
+            if d >= 0.0:
                 w = d * d + lam * lam
                 w4 = math.sqrt(math.sqrt(w))
                 f += a_PA * d / w4
                 df += a_PA * (0.5 * d * d + lam * lam) / (w * w4)
         if a_PB > 0.0:
             d = x - P_o
-            if d > 0.0:
+            if d >= 0.0:
                 w = d * d + lam * lam
                 w4 = math.sqrt(math.sqrt(w))
                 f += a_PB * d / w4
                 df += a_PB * (0.5 * d * d + lam * lam) / (w * w4)
         f = k * f - Q
         df = k * df
-        if x > crack:
+        if x >= crack:
             f += g_rv * (x - crack)
             df += g_rv
         if f > 0.0:
@@ -411,10 +483,25 @@ def supply_pressure(h: SupplyRec, a_PA: float, a_PB: float, a_e: float,
         else:
             return x
         xn = x - f / df if df > 0.0 else 0.5 * (lo + hi)
-        if not lo < xn < hi:
-            xn = 0.5 * (lo + hi)
+        # never step over a kink: stop on it (its sign then says which side the root is on)
+        if xn > x:
+            if a_PA > 0.0 and x < P_i < xn:
+                xn = P_i
+            if a_PB > 0.0 and x < P_o < xn:
+                xn = P_o
+            if x < crack < xn:
+                xn = crack
+        else:
+            if a_PA > 0.0 and xn < P_i < x:
+                xn = P_i
+            if a_PB > 0.0 and xn < P_o < x:
+                xn = P_o
+            if xn < crack < x:
+                xn = crack
         if abs(xn - x) <= 1e-9 * (abs(x) + 1.0):
             return xn
+        if not lo < xn < hi:
+            xn = 0.5 * (lo + hi)
         x = xn
     return x
 
