@@ -181,7 +181,7 @@ def test_drop_for_flow_inverts_the_regularised_root(hyd):
     assert drop_for_flow(1e5, lam) == pytest.approx(1e10, rel=1e-9)
 
 
-def _supply_balance(h, x, a_PA, a_PB, a_e, P_i, P_o):
+def _supply_balance(x, a_PA, a_PB, a_e, P_i, P_o, h):
     """Eq. (12) written out term by term: pump flow minus what leaves the supply line (m^3/s)."""
     lam = h.dp_lam
     out = h.k * a_e * reg_root(x - h.P_tank, lam)
@@ -224,8 +224,8 @@ def test_supply_pressure_solves_the_balance_to_rounding_near_every_kink(hyd):
     n = 0
     for a_PA, a_PB, a_e, P_i, P_o in _supply_cases(hyd, rng, 600):
         P_s = supply_pressure(h, a_PA, a_PB, a_e, P_i, P_o)
-        root = brentq(lambda x: _supply_balance(hyd, x, a_PA, a_PB, a_e, P_i, P_o),
-                      min(hyd.P_tank, P_i, P_o), hyd.P_relief, xtol=1e-12, rtol=8.9e-16)
+        root = brentq(_supply_balance, min(hyd.P_tank, P_i, P_o), hyd.P_relief,
+                      args=(a_PA, a_PB, a_e, P_i, P_o, hyd), xtol=1e-12, rtol=8.9e-16)
         assert P_s == pytest.approx(root, rel=2e-15, abs=1e-9), (a_PA, a_PB, a_e, P_i, P_o)
         n += 1
     assert n > 400
@@ -239,7 +239,7 @@ def test_supply_pressure_of_the_bypass_alone_is_the_closed_form_drop(hyd):
         # neutral spool, and edges open onto chambers whose load checks stay shut
         assert supply_pressure(h, 0.0, 0.0, a_e, 1e7, 1e7) == expect
         assert supply_pressure(h, 1e-5, 0.0, a_e, expect * 1.001, 0.0 + 3e7) == expect
-        assert _supply_balance(hyd, expect, 0.0, 0.0, a_e, 1e7, 1e7) == pytest.approx(
+        assert _supply_balance(expect, 0.0, 0.0, a_e, 1e7, 1e7, hyd) == pytest.approx(
             0.0, abs=1e-15 * h.Q_pump)
 
 
