@@ -25,7 +25,10 @@ and rod chambers (``V_i = V_dead + A_i X``, ``V_o = V_dead + A_o (stroke - X)``)
 
 Supply pressure. ``P_s`` is *algebraic*: each evaluation solves the flow balance of eq. (12),
 ``Q_pump = Q_e + Q_PA + Q_PB + Q_relief`` for ``P_s`` (safeguarded Newton on a monotone scalar
-function, bracketed in [min(P_tank, P_i, P_o), P_relief]). No extra stiff state is added.
+function, bracketed in [min(P_tank, P_i, P_o), P_relief], its steps stopping on the kinks where
+a load check or the relief opens; one open path alone in closed form), to rounding: the
+Jacobian's finite differences read ``P_s`` at increments of ~1e-8 relative. No extra stiff
+state is added.
 
 Bounds by physical means, no clipping of the state:
 
