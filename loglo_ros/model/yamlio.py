@@ -145,12 +145,19 @@ def _record_lines(node: yaml.Node, prefix: str, lines: dict[str, int], file: str
             _record_lines(item, k, lines, file)
 
 
+#: libyaml's safe loader where PyYAML was built with it (the same documents, ~8x faster on
+#: the corpus' scenario files), else the pure-Python one
+_LOADER: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def loads_yaml(text: str, *, file: str | None = None) -> tuple[Any, Source]:
     """Parse YAML text; a syntax error becomes a :class:`ConfigError` with its line."""
     src = Source(file=file)
+    loader = _LOADER(text)
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
+        # one parse: the node tree gives the lines, the same tree the data
+        node = loader.get_single_node()
+        data = loader.construct_document(node) if node is not None else None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line = mark.line + 1 if mark is not None else None
@@ -158,6 +165,8 @@ def loads_yaml(text: str, *, file: str | None = None) -> tuple[Any, Source]:
         raise ConfigError(f"invalid YAML: {problem}", file=file, line=line) from exc
     except RecursionError as exc:
         raise ConfigError("invalid YAML: nested too deeply", file=file) from exc
+    finally:
+        loader.dispose()
     if node is not None:
         try:
             _record_lines(node, "", src.lines, file)
