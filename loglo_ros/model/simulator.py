@@ -31,6 +31,7 @@ from .hydraulics import cylinder_kinematics, stall_torque, steady_state_pressure
 from .integrators import Tolerances, make_scipy_solver, relaunch_lsoda
 from .jit import direct
 from .kernels import ModelParams
+from .locate import CONVERGED, CONVERR, NAN_VALUE, locate_step
 from .modes import (
     MOVING,
     N_HYD,
@@ -83,6 +84,10 @@ __all__ = ["CSV_FIELDS", "HybridEvent", "ImpactOutcome", "SimState", "Simulator"
 
 _kn_phase2_torques = direct(kn.phase2_torques)
 _kn_torques = direct(kn.torques)
+_locate_step = direct(locate_step)
+
+#: brentq's relative tolerance of an event time (its smallest allowed, 4 eps)
+_BRENT_RTOL = 4 * float(np.finfo(float).eps)
 
 
 # -- records ------------------------------------------------------------------------------
@@ -260,6 +265,8 @@ class Simulator:
         self._horizon = -math.inf    # offline: how far the compiled solver may run ahead
         self._guards: list[_Guard] = []
         self._g_old: list[float] = []
+        self._g_new = np.zeros(0)    # compiled path: the guards at the end of the last step
+        self._g_past = np.zeros(0)   # compiled path: 1 for each guard probed past its event
         self._breaks: list[float] = []       # future times where inputs jump, sorted
         self._timed_payload: list[tuple[float, float]] = []
         self._triggers: list[Trigger] = []
@@ -721,6 +728,8 @@ class Simulator:
         self._guards = self._make_guards(phase)
         g0 = [g.fn(t, y) for g in self._guards]
         self._g_old = g0
+        self._g_past = np.array([1.0 if g.kind is GuardKind.TIP else 0.0
+                                 for g in self._guards])
         eng.solver.launch(t, y, t_bound, P, S, np.array([g.direction for g in self._guards],
                                                         dtype=float),
                           np.array(g0), first_step=first_step, nonautonomous=nonauto)
@@ -847,18 +856,45 @@ class Simulator:
             self._pieces.append(_Piece(float(s.buf_t[0, 0]), float(s.buf_t[k - 1, 1]),
                                        self._phase, self._inp, DenseSteps(s, 0, k), _NO_Y))
         if status == GUARD:
-            t_old, t_new = float(s.buf_t[n - 1, 0]), float(s.buf_t[n - 1, 1])
-            y_old = s.buf_y0[n - 1].copy()
-            y_new = s.buf_y1[n - 1].copy()
-            sol = DenseSteps(s, n - 1, n)
-            self._g_old = [g.fn(t_old, y_old) for g in self._guards]
-            g_new = [g.fn(t_new, y_new) for g in self._guards]
-            finished = t_new >= s.t_bound
-            if not self._finish_step(t_old, t_new, y_new, sol, g_new, finished) \
-                    and not finished:
-                s.g_old[:] = g_new   # a false alarm (grazing): carry on from this step
+            if not self._locate_compiled(s, n - 1) and s.buf_t[n - 1, 1] < s.t_bound:
+                s.g_old[:] = self._g_new   # a false alarm (grazing): carry on from this step
         elif status == FINISHED:
             self._at_break(s.t, s.y.copy())
+
+    def _locate_compiled(self, s: Any, row: int) -> bool:
+        """The guard step ``row`` of the compiled solver ``s``: locate and handle its crossing.
+
+        One compiled call (:func:`.locate.locate_step`) brackets every guard, finds the roots
+        as scipy's ``brentq`` would, the earliest one, the state there and (tip guards) just
+        past it. True if there was a crossing; without one the step is appended as a piece
+        (and a finished segment breaks); the guards at its end are left in ``_g_new``.
+        """
+        t_old, t_new = float(s.buf_t[row, 0]), float(s.buf_t[row, 1])
+        assert self._seg is not None
+        P, S = self._seg
+        ng = len(self._guards)
+        g_new, ye, yp = np.empty(ng), np.empty(s.n), np.empty(s.n)
+        te, i, tp, status = _locate_step(
+            t_old, t_new, s.buf_y0[row], s.buf_y1[row], s.buf_h2[row], s.buf_h3[row], P, S,
+            s.gdir, self._g_past, self.tol.event_xtol, _BRENT_RTOL, self.tol.past_event,
+            g_new, ye, yp)
+        if status != CONVERGED:
+            _raise_brent(status, self._guards[i].name, te)
+        self._g_new = g_new
+        sol = DenseSteps(s, row, row + 1)
+        last = self._pieces[-1]
+        if last.sol is None and last.t1 == last.t0:
+            self._pieces.pop()
+        finished = t_new >= s.t_bound
+        if i < 0:
+            self._pieces.append(_Piece(t_old, t_new, self._phase, self._inp, sol, _NO_Y))
+            self._g_old = g_new.tolist()
+            if finished:
+                self._at_break(t_new, s.buf_y1[row].copy())
+            return False
+        self._pieces.append(_Piece(t_old, te, self._phase, self._inp, sol, _NO_Y))
+        self._handle_at(self._guards[i], te, ye, lambda: (tp, yp))
+        return True
 
     def _finish_step(self, t_old: float, t_new: float, y_new: np.ndarray,
                      sol: Callable[[float], np.ndarray], g_new: list[float],
@@ -926,17 +962,26 @@ class Simulator:
 
     def _handle(self, g: _Guard, te: float, sol: Callable[[float], np.ndarray],
                 t_end: float) -> None:
-        ye = np.asarray(sol(te)).copy()
+        """The crossing of ``g`` at ``te`` on a scipy step (``sol``, ending at ``t_end``)."""
+        self._handle_at(g, te, np.asarray(sol(te)).copy(),
+                        lambda: self._just_past(g, te, sol, t_end))
+
+    def _handle_at(self, g: _Guard, te: float, ye: np.ndarray,
+                   past: Callable[[], tuple[float, np.ndarray]]) -> None:
+        """The event of guard ``g`` crossing at ``te`` (s) in state ``ye``: reset, new segment.
+
+        ``past()``: the first probe time after ``te`` where ``g`` has strictly changed sign
+        and the state there (asked for by the tip guards only).
+        """
         phase = self._phase
         if g.kind is GuardKind.TRIGGER:
             assert g.trigger is not None
             self._fire_trigger(g.trigger, te, ye)
             return
         if g.kind is GuardKind.TIP:
-            tp, yp = self._just_past(g, te, sol, t_end)
+            tp, yp = past()
             self._pieces[-1].t1 = tp
-            m_f = guard_tip_front(self._ctx, self._inp, tp, yp)
-            m_r = guard_tip_rear(self._ctx, self._inp, tp, yp)
+            m_f, m_r = resting_moments(self._ctx, self._inp, tp, yp)
             new = select_phase(m_f, m_r)
             if new is Phase.STABLE:  # grazing: the guard came back; carry on in phase 1
                 self._begin_segment(tp, yp, phase, check_entry=False)
@@ -1104,6 +1149,17 @@ def _guard_value(eng: CompiledModel, P: ModelParams, S: np.ndarray, i: int
     def fn(t: float, y: np.ndarray) -> float:
         return float(eng.guard_values(t, y, P, S)[i])
     return fn
+
+
+def _raise_brent(status: int, guard: str, t: float) -> None:
+    """The error scipy's ``brentq`` raises for a :mod:`.locate` failure of ``guard`` at ``t``."""
+    if status == NAN_VALUE:
+        raise ValueError(f"guard {guard}: the function value at x={t} is NaN; solver cannot "
+                         "continue.")
+    if status == CONVERR:
+        raise RuntimeError(f"guard {guard}: failed to converge after 100 iterations, "
+                           f"value is {t}.")
+    raise ValueError(f"guard {guard}: f(a) and f(b) must have different signs")
 
 
 def _edge_name(phase: Phase) -> str:
