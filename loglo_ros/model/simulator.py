@@ -59,8 +59,6 @@ from .modes import (
     as_state,
     guard_overturn,
     guard_pivot_lift,
-    guard_tip_front,
-    guard_tip_rear,
     guard_touchdown,
     kinematic_arm,
     mode_energy,
@@ -666,14 +664,14 @@ class Simulator:
             if self._ctx.hyd is not None:
                 S = segment_from_inputs(phase, t, self._inp, self._armed_triggers())
                 self._seg = (segment_params(self._ctx, self._inp), S)
-            self._guards = self._make_guards(phase)
+            self._guards = self._make_guards(phase, self._armed_triggers())
             counted = self._counting(mode_rhs(phase, self._ctx, self._inp, S))
             self._solver = self._launch(counted, t, y, t_bound, first_step)
             self._g_old = [g.fn(t, y) for g in self._guards]
         self._pieces.append(_Piece(t, t, phase, self._inp, None, y.copy()))
-        # a trigger that already holds fires now
-        for g in self._guards:
-            if g.kind is GuardKind.TRIGGER and g.fn(t, y) > 0.0:
+        # a trigger that already holds fires now (_g_old: the guards at (t, y))
+        for g, value in zip(self._guards, self._g_old, strict=True):
+            if g.kind is GuardKind.TRIGGER and value > 0.0:
                 assert g.trigger is not None
                 self._fire_trigger(g.trigger, t, y)
                 return
@@ -723,10 +721,11 @@ class Simulator:
         eng = self._compiled_model()
         inp = self._inp
         P = eng.params(inp.payload_mass)
-        S, nonauto = eng.segment(phase, t, inp, self._armed_triggers())
+        triggers = self._armed_triggers()
+        S, nonauto = eng.segment(phase, t, inp, triggers)
         self._seg = (P, S)
-        self._guards = self._make_guards(phase)
-        g0 = [g.fn(t, y) for g in self._guards]
+        self._guards = self._make_guards(phase, triggers)
+        g0 = eng.guard_values(t, y, P, S).tolist()   # each guard's fn at (t, y), in one call
         self._g_old = g0
         self._g_past = np.array([1.0 if g.kind is GuardKind.TIP else 0.0
                                  for g in self._guards])
@@ -751,8 +750,7 @@ class Simulator:
         """Entering phase 1 at rest: (19) may say the base tips at once (or both lift)."""
         if phase is not Phase.STABLE:
             return phase, y
-        m_f = guard_tip_front(self._ctx, self._inp, t, y)
-        m_r = guard_tip_rear(self._ctx, self._inp, t, y)
+        m_f, m_r = resting_moments(self._ctx, self._inp, t, y)   # the two tip guards
         new = select_phase(m_f, m_r)
         if new is Phase.STABLE:
             return phase, y
@@ -761,33 +759,42 @@ class Simulator:
         self._record(kind, t, phase, new, y, z, detail=f"M_f={m_f:.6g} M_r={m_r:.6g}")
         return new, z
 
-    def _make_guards(self, phase: Phase) -> list[_Guard]:
+    def _make_guards(self, phase: Phase, triggers: Sequence[Trigger]) -> list[_Guard]:
+        """The guards of a segment in ``phase`` (``triggers``: the armed ones), in kernel order.
+
+        Hydraulic model: each reads its value from the compiled guards of the segment
+        (:func:`.kernels.guards`, one call gives all of them); kinematic mode: the named guard
+        functions of :mod:`.modes` and the triggers' margins.
+        """
         ctx, inp = self._ctx, self._inp
-        gs: list[_Guard] = []
         if phase is Phase.STABLE:
-            # guard_tip_front and guard_tip_rear, sharing one evaluation of the moments
-            both = _LastValue(lambda t, y: resting_moments(ctx, inp, t, y))
-            gs.append(_Guard("tip_front", lambda t, y: both(t, y)[0], -1, GuardKind.TIP))
-            gs.append(_Guard("tip_rear", lambda t, y: both(t, y)[1], +1, GuardKind.TIP))
+            specs = [("tip_front", -1, GuardKind.TIP), ("tip_rear", +1, GuardKind.TIP)]
         else:
-            edge = phase
-            gs.append(_Guard("touchdown", lambda t, y: guard_touchdown(ctx, inp, t, y),
-                             -1 if edge is Phase.TIP_FRONT else +1, GuardKind.TOUCHDOWN))
-            gs.append(_Guard("overturn", lambda t, y: guard_overturn(edge, ctx, inp, t, y),
-                             +1, GuardKind.OVERTURN))
-            gs.append(_Guard("pivot_lift",
-                             lambda t, y: guard_pivot_lift(edge, ctx, inp, t, y), -1,
-                             GuardKind.LIFT))
-        for trig in self._armed_triggers():
-            gs.append(_Guard(f"trigger:{trig.name}", self._trigger_fn(trig), +1,
-                             GuardKind.TRIGGER,
-                             trig))
+            specs = [("touchdown", -1 if phase is Phase.TIP_FRONT else +1, GuardKind.TOUCHDOWN),
+                     ("overturn", +1, GuardKind.OVERTURN), ("pivot_lift", -1, GuardKind.LIFT)]
         if ctx.hyd is not None:
-            # the hydraulic model's guards are the compiled ones (one call gives all of them)
             eng = self._compiled_model()
             assert self._seg is not None
             P, S = self._seg
-            gs = [replace(g, fn=_guard_value(eng, P, S, i)) for i, g in enumerate(gs)]
+            gs = [_Guard(name, _guard_value(eng, P, S, i), d, kind)
+                  for i, (name, d, kind) in enumerate(specs)]
+            k = len(gs)
+            gs += [_Guard(f"trigger:{trig.name}", _guard_value(eng, P, S, k + j), +1,
+                          GuardKind.TRIGGER, trig) for j, trig in enumerate(triggers)]
+            return gs
+        fns: list[Callable[[float, np.ndarray], float]]
+        if phase is Phase.STABLE:
+            # guard_tip_front and guard_tip_rear, sharing one evaluation of the moments
+            both = _LastValue(lambda t, y: resting_moments(ctx, inp, t, y))
+            fns = [lambda t, y: both(t, y)[0], lambda t, y: both(t, y)[1]]
+        else:
+            edge = phase
+            fns = [lambda t, y: guard_touchdown(ctx, inp, t, y),
+                   lambda t, y: guard_overturn(edge, ctx, inp, t, y),
+                   lambda t, y: guard_pivot_lift(edge, ctx, inp, t, y)]
+        gs = [_Guard(name, fn, d, kind) for (name, d, kind), fn in zip(specs, fns, strict=True)]
+        gs += [_Guard(f"trigger:{trig.name}", self._trigger_fn(trig), +1, GuardKind.TRIGGER,
+                      trig) for trig in triggers]
         return gs
 
     def _trigger_fn(self, trig: Trigger) -> Callable[[float, np.ndarray], float]:
