@@ -26,6 +26,7 @@
 from __future__ import annotations
 
 import enum
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
@@ -178,9 +179,46 @@ def segment_from_inputs(phase: Phase, t: float, inp: Inputs, triggers: Sequence[
     """
     if not isinstance(inp.boom_command, Schedule) or not isinstance(inp.stick_command, Schedule):
         raise TypeError("the hydraulic model's spool commands must be scenario.Schedule objects")
-    tb, cb = kn.schedule_poly(inp.boom_command, t, t_ref=t)
-    _, cs = kn.schedule_poly(inp.stick_command, t, t_ref=t)
-    return kn.pack_segment(phase_code(phase), tb, cb, cs, triggers)
+    t = float(t)
+    cb = _command_poly(inp.boom_command, t)
+    cs = _command_poly(inp.stick_command, t)
+    head = kn.pack_segment(phase_code(phase), t, cb, cs, ())
+    if not triggers:
+        return head
+    return np.concatenate((head[:kn.S_N_TRIG], _trigger_block(triggers)))
+
+
+def _command_poly(schedule: Schedule, t: float) -> tuple[float, ...]:
+    """``schedule_poly(schedule, t, t_ref=t)[1]``: the command piece after ``t`` about ``t``.
+
+    A constant piece (the common case: held commands) is its own re-expansion; it skips
+    :func:`.kernels.shift_poly`, whose result it equals bit for bit (every coefficient past
+    the first a +0.0, the first not a -0.0, whose sign the shift would set from ``t - t0``).
+    """
+    t0, c = kn.schedule_poly(schedule, t)
+    c0 = c[0]
+    if (c0 != 0.0 or math.copysign(1.0, c0) > 0.0) and all(
+            x == 0.0 and math.copysign(1.0, x) > 0.0 for x in c[1:]):
+        return c
+    return kn.shift_poly(c, t - t0)
+
+
+#: the packed trigger block of :func:`segment_from_inputs` per tuple of armed triggers
+_TRIGGER_BLOCKS: dict[tuple[int, ...], tuple[tuple[Trigger, ...], np.ndarray]] = {}
+
+
+def _trigger_block(triggers: Sequence[Trigger]) -> np.ndarray:
+    """The tail of ``S`` from ``S_N_TRIG`` on for ``triggers`` (packed once per tuple)."""
+    key = tuple(id(trig) for trig in triggers)
+    hit = _TRIGGER_BLOCKS.get(key)
+    if hit is not None and all(a is b for a, b in zip(hit[0], triggers, strict=True)):
+        return hit[1]
+    zero = (0.0,) * 6
+    block = kn.pack_segment(kn.STABLE, 0.0, zero, zero, triggers)[kn.S_N_TRIG:]
+    if len(_TRIGGER_BLOCKS) >= 64:
+        _TRIGGER_BLOCKS.clear()
+    _TRIGGER_BLOCKS[key] = (tuple(triggers), block)
+    return block
 
 
 # -- the plant: what the phase machine needs from the model --------------------------------
