@@ -44,6 +44,11 @@ __all__ = [
 ]
 
 
+#: the rows of J that fix edge A (q1 and q2 rates), for the two-edge impact
+_EDGE_A_ROWS = np.eye(5)[:2]
+_EDGE_A_ROWS.flags.writeable = False
+
+
 def plastic_impulse(d: np.ndarray, j: np.ndarray,
                     v_before: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(v_after, lambda): (A13) for a plastic impact, and the contact impulse (N s).
@@ -115,11 +120,14 @@ def five_link_state(q: Sequence[float],
 
 
 def base_impact(machine: Machine, edge_a: str, q: Sequence[float], v: Sequence[float],
-                payload_mass: float, *, rest_rate_tolerance: float | None = None) -> ImpactResult:
+                payload_mass: float, *, rest_rate_tolerance: float | None = None,
+                model: PlanarModel | None = None) -> ImpactResult:
     """Reset map of a phase-2 base (turning on ``edge_a``) whose edge B hits the ground.
 
     q = (q3, q4, q5) (rad), v = their rates (rad/s) of the phase-2 model about ``edge_a``, at
     the impact (q3 about 0). Returns the post-impact phase and state (algorithm step 5).
+    ``model``: :func:`~.planar.five_link_model` of ``edge_a`` and ``payload_mass`` if the
+    caller keeps one (building it is most of the cost of an impact), else built here.
     """
     check_edge(edge_a)
     edge_b = other_edge(edge_a)
@@ -128,7 +136,8 @@ def base_impact(machine: Machine, edge_a: str, q: Sequence[float], v: Sequence[f
     q3, q4, q5 = (float(x) for x in q)
     qf, vl = five_link_state(q, v)
     vf = np.array(vl)
-    model = five_link_model(machine, edge_a, payload_mass)
+    if model is None:
+        model = five_link_model(machine, edge_a, payload_mass)
     d = model.mass_matrix(qf)
     jb = edge_b_jacobian(machine, edge_a, q3)
     v_one, lam_one = plastic_impulse(d, jb, vf)
@@ -141,7 +150,7 @@ def base_impact(machine: Machine, edge_a: str, q: Sequence[float], v: Sequence[f
     if rests:
         # edge A fixed (x and y) and edge B's normal velocity zero: the base cannot move.
         # lambda = (horizontal impulse, all assigned to A; normal at A; normal at B)
-        jab = np.vstack([np.eye(5)[:2], jb[1:2]])
+        jab = np.vstack([_EDGE_A_ROWS, jb[1:2]])
         v_after, lam = plastic_impulse(d, jab, vf)
         v_after[:3] = 0.0  # exactly zero (they are to rounding)
         phase = Phase.STABLE

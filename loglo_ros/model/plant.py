@@ -197,13 +197,15 @@ class ModelPlant:
         held through the impact.
         """
         name = FRONT if edge is Phase.TIP_FRONT else REAR
-        if not arm_locked:
-            return impact_outcome(base_impact(self.machine, name, (0.0, q4, q5), (-w, v4, v5),
-                                              m_p))
         key = (name, m_p)
         model = self._five.get(key)
         if model is None:
+            if len(self._five) > 16:
+                self._five.clear()
             model = self._five[key] = five_link_model(self.machine, name, m_p)
+        if not arm_locked:
+            return impact_outcome(base_impact(self.machine, name, (0.0, q4, q5), (-w, v4, v5),
+                                              m_p, model=model))
         return arm_locked_impact(self.machine, edge, model, q4, q5, w, v4, v5)
 
     def energy(self, phase: Phase, tilt: float, q4: float, q5: float, w: float, v4: float,

@@ -1053,8 +1053,11 @@ class Simulator:
         if ke is None:
             ke0 = mode_energy(self._ctx.plant, before, y0, self._inp.payload_mass)[0] \
                 if before in MOVING else 0.0
-            ke1 = mode_energy(self._ctx.plant, after, y1, self._inp.payload_mass)[0] \
-                if after in MOVING else ke0
+            if after is before and (y1 is y0 or np.array_equal(y1, y0)):
+                ke1 = ke0   # a trigger or a payload change: the same state, the same energy
+            else:
+                ke1 = mode_energy(self._ctx.plant, after, y1, self._inp.payload_mass)[0] \
+                    if after in MOVING else ke0
             ke = (ke0, ke1)
         self._events.append(HybridEvent(
             t=float(t), kind=kind, phase_before=before, phase_after=after,
