@@ -437,28 +437,30 @@ class Simulator:
         pieces = list(self._pieces)
         starts = np.array([p.t0 for p in pieces])
         which = np.maximum(np.searchsorted(starts, ts, side="right") - 1, 0)
-        k = 0
-        while k < n:
-            j = k
-            while j < n and which[j] == which[k]:
-                j += 1
+        # runs of samples on one piece: [edges[r], edges[r + 1])
+        edges = [0, *(np.flatnonzero(np.diff(which)) + 1).tolist(), n]
+        # the compiled pieces' columns, in the order of SAMPLE_COLUMNS, copied out at the end
+        block = np.empty((n, len(_SAMPLE_TO_CSV)))
+        frozen: list[tuple[int, int, _Piece]] = []
+        for k, j in zip(edges[:-1], edges[1:], strict=True):
             piece = pieces[int(which[k])]
             phases[k:j] = [piece.phase] * (j - k)
             if self._ctx.hyd is not None and piece.phase in MOVING \
                     and isinstance(piece.sol, DenseSteps):
-                out = self._compiled_model().sample(ts[k:j], piece.t0, piece.t1, piece.sol,
-                                                    piece.phase, piece.inp)
-                for c, column in enumerate(_SAMPLE_TO_CSV):
-                    if column is not None:
-                        cols[column][k:j] = out[:, c]
-                cols["t"][k:j] = ts[k:j]
+                block[k:j] = self._compiled_model().sample(ts[k:j], piece.t0, piece.t1,
+                                                           piece.sol, piece.phase, piece.inp)
                 cols["payload_mass"][k:j] = piece.inp.payload_mass
             else:
-                for i in range(k, j):
-                    s = self._state_at(float(ts[i]), piece, ())
-                    for name, col in cols.items():
-                        col[i] = float(getattr(s, name))
-            k = j
+                frozen.append((k, j, piece))
+        for c, column in enumerate(_SAMPLE_TO_CSV):
+            if column is not None:
+                cols[column] = np.ascontiguousarray(block[:, c])
+        cols["t"] = ts.copy()
+        for k, j, piece in frozen:   # sample by sample, over what the block left unset
+            for i in range(k, j):
+                st = self._state_at(float(ts[i]), piece, ())
+                for name, col in cols.items():
+                    col[i] = float(getattr(st, name))
         last = self._current_piece(t_end)
         self._t = max(self._t, t_end)
         self._y = last.y(t_end).copy()
