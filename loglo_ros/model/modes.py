@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import enum
 import math
+import struct
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
@@ -161,13 +162,18 @@ def select_phase(moment_front: float, moment_rear: float) -> Phase:
     return Phase.BOTH_LIFT
 
 
+#: the kernel code of each moving phase
+_PHASE_CODES = {Phase.STABLE: kn.STABLE, Phase.TIP_FRONT: kn.TIP_FRONT,
+                Phase.TIP_REAR: kn.TIP_REAR}
+
+
 def phase_code(phase: Phase) -> int:
     """The kernel code of a moving phase (STABLE 1, TIP_FRONT 2, TIP_REAR 3)."""
-    codes = {Phase.STABLE: kn.STABLE, Phase.TIP_FRONT: kn.TIP_FRONT, Phase.TIP_REAR: kn.TIP_REAR}
-    if phase not in codes:
+    code = _PHASE_CODES.get(phase)
+    if code is None:
         raise ValueError(f"phase: the kernels integrate stable, tip_front and tip_rear only, "
                          f"got {phase!r}")
-    return codes[phase]
+    return code
 
 
 def segment_from_inputs(phase: Phase, t: float, inp: Inputs, triggers: Sequence[Trigger]
@@ -182,10 +188,18 @@ def segment_from_inputs(phase: Phase, t: float, inp: Inputs, triggers: Sequence[
     t = float(t)
     cb = _command_poly(inp.boom_command, t)
     cs = _command_poly(inp.stick_command, t)
-    head = kn.pack_segment(phase_code(phase), t, cb, cs, ())
-    if not triggers:
-        return head
-    return np.concatenate((head[:kn.S_N_TRIG], _trigger_block(triggers)))
+    code = phase_code(phase)
+    if not all(map(math.isfinite, (t, *cb, *cs))):
+        return kn.pack_segment(code, t, cb, cs, triggers)   # its error names what is wrong
+    S = _segment_template(code, triggers).copy()
+    S[kn.S_T_REF] = t
+    S[kn.S_BOOM:kn.S_BOOM + 6] = cb
+    S[kn.S_STICK:kn.S_STICK + 6] = cs
+    return S
+
+
+#: 5 coefficients +0.0, bit for bit
+_ZERO_BITS = struct.pack("5d", 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def _command_poly(schedule: Schedule, t: float) -> tuple[float, ...]:
@@ -197,28 +211,32 @@ def _command_poly(schedule: Schedule, t: float) -> tuple[float, ...]:
     """
     t0, c = kn.schedule_poly(schedule, t)
     c0 = c[0]
-    if (c0 != 0.0 or math.copysign(1.0, c0) > 0.0) and all(
-            x == 0.0 and math.copysign(1.0, x) > 0.0 for x in c[1:]):
+    if struct.pack("5d", *c[1:]) == _ZERO_BITS and (c0 != 0.0 or math.copysign(1.0, c0) > 0.0):
         return c
     return kn.shift_poly(c, t - t0)
 
 
-#: the packed trigger block of :func:`segment_from_inputs` per tuple of armed triggers
-_TRIGGER_BLOCKS: dict[tuple[int, ...], tuple[tuple[Trigger, ...], np.ndarray]] = {}
+#: :func:`.kernels.pack_segment` of each phase code and tuple of armed triggers, commands 0
+_SEGMENT_TEMPLATES: dict[tuple[int, tuple[int, ...]], tuple[tuple[Trigger, ...], np.ndarray]] = {}
 
 
-def _trigger_block(triggers: Sequence[Trigger]) -> np.ndarray:
-    """The tail of ``S`` from ``S_N_TRIG`` on for ``triggers`` (packed once per tuple)."""
-    key = tuple(id(trig) for trig in triggers)
-    hit = _TRIGGER_BLOCKS.get(key)
+def _segment_template(code: int, triggers: Sequence[Trigger]) -> np.ndarray:
+    """``S`` for phase ``code`` and ``triggers`` with t_ref and the commands 0 (packed once).
+
+    :func:`segment_from_inputs` writes the time and the commands into a copy: the same array
+    :func:`.kernels.pack_segment` builds, without validating the triggers at every segment.
+    """
+    key = (code, tuple(id(trig) for trig in triggers))
+    hit = _SEGMENT_TEMPLATES.get(key)
     if hit is not None and all(a is b for a, b in zip(hit[0], triggers, strict=True)):
         return hit[1]
     zero = (0.0,) * 6
-    block = kn.pack_segment(kn.STABLE, 0.0, zero, zero, triggers)[kn.S_N_TRIG:]
-    if len(_TRIGGER_BLOCKS) >= 64:
-        _TRIGGER_BLOCKS.clear()
-    _TRIGGER_BLOCKS[key] = (tuple(triggers), block)
-    return block
+    S = kn.pack_segment(code, 0.0, zero, zero, triggers)
+    S.flags.writeable = False
+    if len(_SEGMENT_TEMPLATES) >= 64:
+        _SEGMENT_TEMPLATES.clear()
+    _SEGMENT_TEMPLATES[key] = (tuple(triggers), S)
+    return S
 
 
 # -- the plant: what the phase machine needs from the model --------------------------------

@@ -265,6 +265,9 @@ class Simulator:
         self._g_old: list[float] = []
         self._g_new = np.zeros(0)    # compiled path: the guards at the end of the last step
         self._g_past = np.zeros(0)   # compiled path: 1 for each guard probed past its event
+        # compiled path: (phase, trigger ids) -> (triggers, guards, directions, past flags)
+        self._guard_sets: dict[tuple[Phase, tuple[int, ...]], tuple[
+            tuple[Trigger, ...], list[_Guard], np.ndarray, np.ndarray]] = {}
         self._breaks: list[float] = []       # future times where inputs jump, sorted
         self._timed_payload: list[tuple[float, float]] = []
         self._triggers: list[Trigger] = []
@@ -486,6 +489,7 @@ class Simulator:
         other._pieces = [copy.copy(p) for p in self._pieces]
         other._lsoda = None  # never share a solver object between copies
         other._engine = None
+        other._guard_sets = {}   # their functions read the segment of the simulator made them
         other._restart_here()
         return other
 
@@ -726,15 +730,32 @@ class Simulator:
         triggers = self._armed_triggers()
         S, nonauto = eng.segment(phase, t, inp, triggers)
         self._seg = (P, S)
-        self._guards = self._make_guards(phase, triggers)
+        self._guards, gdir, self._g_past = self._compiled_guards(phase, triggers)
         g0 = eng.guard_values(t, y, P, S).tolist()   # each guard's fn at (t, y), in one call
         self._g_old = g0
-        self._g_past = np.array([1.0 if g.kind is GuardKind.TIP else 0.0
-                                 for g in self._guards])
-        eng.solver.launch(t, y, t_bound, P, S, np.array([g.direction for g in self._guards],
-                                                        dtype=float),
-                          np.array(g0), first_step=first_step, nonautonomous=nonauto)
+        eng.solver.launch(t, y, t_bound, P, S, gdir, np.array(g0), first_step=first_step,
+                          nonautonomous=nonauto)
         self._solver = eng.solver
+
+    def _compiled_guards(self, phase: Phase, triggers: Sequence[Trigger]
+                         ) -> tuple[list[_Guard], np.ndarray, np.ndarray]:
+        """The compiled path's guards of ``phase`` with ``triggers`` armed, made once per set.
+
+        Returns the guards (their functions read the running segment), their directions and
+        their flags "probed past the event" (tip guards) as float arrays for
+        :mod:`.rodas` and :mod:`.locate`.
+        """
+        key = (phase, tuple(id(trig) for trig in triggers))
+        hit = self._guard_sets.get(key)
+        if hit is not None and all(a is b for a, b in zip(hit[0], triggers, strict=True)):
+            return hit[1], hit[2], hit[3]
+        guards = self._make_guards(phase, triggers)
+        gdir = np.array([g.direction for g in guards], dtype=float)
+        past = np.array([1.0 if g.kind is GuardKind.TIP else 0.0 for g in guards])
+        if len(self._guard_sets) >= 64:
+            self._guard_sets.clear()
+        self._guard_sets[key] = (tuple(triggers), guards, gdir, past)
+        return guards, gdir, past
 
     def _armed_triggers(self) -> list[Trigger]:
         """The triggers watched in the next segment, in guard order (``after`` satisfied)."""
@@ -775,13 +796,10 @@ class Simulator:
             specs = [("touchdown", -1 if phase is Phase.TIP_FRONT else +1, GuardKind.TOUCHDOWN),
                      ("overturn", +1, GuardKind.OVERTURN), ("pivot_lift", -1, GuardKind.LIFT)]
         if ctx.hyd is not None:
-            eng = self._compiled_model()
-            assert self._seg is not None
-            P, S = self._seg
-            gs = [_Guard(name, _guard_value(eng, P, S, i), d, kind)
+            gs = [_Guard(name, self._segment_guard(i), d, kind)
                   for i, (name, d, kind) in enumerate(specs)]
             k = len(gs)
-            gs += [_Guard(f"trigger:{trig.name}", _guard_value(eng, P, S, k + j), +1,
+            gs += [_Guard(f"trigger:{trig.name}", self._segment_guard(k + j), +1,
                           GuardKind.TRIGGER, trig) for j, trig in enumerate(triggers)]
             return gs
         fns: list[Callable[[float, np.ndarray], float]]
@@ -798,6 +816,14 @@ class Simulator:
         gs += [_Guard(f"trigger:{trig.name}", self._trigger_fn(trig), +1, GuardKind.TRIGGER,
                       trig) for trig in triggers]
         return gs
+
+    def _segment_guard(self, i: int) -> Callable[[float, np.ndarray], float]:
+        """Guard ``i`` of the running segment as a function of (t, y) (compiled guards)."""
+        def fn(t: float, y: np.ndarray) -> float:
+            assert self._seg is not None
+            P, S = self._seg
+            return float(self._compiled_model().guard_values(t, y, P, S)[i])
+        return fn
 
     def _trigger_fn(self, trig: Trigger) -> Callable[[float, np.ndarray], float]:
         ctx, inp = self._ctx, self._inp
@@ -1153,14 +1179,6 @@ def _crossing(g: _Guard, a: float, b: float, t_old: float, t_new: float,
 
 #: the CSV field of each column of compiled.SAMPLE_COLUMNS (None: not a CSV column)
 _SAMPLE_TO_CSV = tuple(None if c in ("s_boom", "s_stick") else c for c in SAMPLE_COLUMNS)
-
-
-def _guard_value(eng: CompiledModel, P: ModelParams, S: np.ndarray, i: int
-                 ) -> Callable[[float, np.ndarray], float]:
-    """Guard ``i`` of the segment (P, S) as a function of (t, y), from the compiled guards."""
-    def fn(t: float, y: np.ndarray) -> float:
-        return float(eng.guard_values(t, y, P, S)[i])
-    return fn
 
 
 def _raise_brent(status: int, guard: str, t: float) -> None:
