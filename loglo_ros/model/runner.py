@@ -113,14 +113,15 @@ def build_simulator(scenario: Scenario, machine: Machine | None = None, *,
     except ModelValidityError as exc:
         raise ConfigError(f"the initial pose cannot be held: {exc}", file=scenario.file,
                           key="initial") from exc
-    for circuit, sched in scenario.commands.items():
-        sim.set_command_schedule(circuit, sched)
-    for joint, sched in scenario.arm.items():
-        sim.set_joint_trajectory(joint, sched)
-    for ev in scenario.payload_events:
-        sim.add_payload_event(ev.t, ev.mass)
-    for trig in scenario.triggers:
-        sim.add_trigger(trig)
+    with sim.batched_inputs():   # one restart for all of them
+        for circuit, sched in scenario.commands.items():
+            sim.set_command_schedule(circuit, sched)
+        for joint, sched in scenario.arm.items():
+            sim.set_joint_trajectory(joint, sched)
+        for ev in scenario.payload_events:
+            sim.add_payload_event(ev.t, ev.mass)
+        for trig in scenario.triggers:
+            sim.add_trigger(trig)
     return sim
 
 

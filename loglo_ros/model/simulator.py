@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import copy
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -281,6 +282,8 @@ class Simulator:
         self.nfev = 0
         self._last_h: float | None = None
         self._seg_bound = math.inf   # where the running segment was launched to end (s)
+        self._batching = False       # inside batched_inputs: segments start on leaving it
+        self._pending = False        # a segment start waits for the end of the batch
         self._begin_segment(self._t, self._y, self._phase, check_entry=True)
 
     # -- public API ------------------------------------------------------------------------
@@ -378,6 +381,29 @@ class Simulator:
         self._triggers.append(trigger)
         self._restart_here()
 
+    @contextmanager
+    def batched_inputs(self) -> Iterator[None]:
+        """Set several inputs at the current time with one restart of the integration.
+
+        Inside the ``with`` block schedules, trajectories, triggers and payload events are
+        recorded as usual but the segment they change is started once, when the block is
+        left (each call would otherwise set the next segment up: the guards, the compiled
+        segment, a triggers check, only for the next call to replace it). The result is the
+        same: the triggers that hold at the current time fire then, in the order they were
+        added. No :meth:`advance_to` inside the block.
+        """
+        if self._batching:
+            yield
+            return
+        self._batching = True
+        try:
+            yield
+        finally:
+            self._batching = False
+            if self._pending:
+                self._pending = False
+                self._restart_here()
+
     def run_ahead_to(self, t: float) -> None:
         """Offline runs: let the compiled solver integrate ahead up to ``t`` (s) in long batches.
 
@@ -394,6 +420,8 @@ class Simulator:
         t = float(t)
         if t < self._t - 1e-12:
             raise ValueError(f"advance_to({t}) is before the current time {self._t}")
+        if self._batching:
+            raise RuntimeError("advance_to inside batched_inputs: leave the block first")
         self._target = t
         while self._pieces[-1].t1 < t:
             self._step()
@@ -658,6 +686,10 @@ class Simulator:
                 self._consumed_breaks.append(tb)
         t_bound = self._breaks[0] if self._breaks else t + 1.0e6
         self._seg_bound = t_bound
+        if self._batching:   # batched_inputs: the segment starts once, on leaving the batch
+            self._pending = True
+            self._pieces.append(_Piece(t, t, phase, self._inp, None, y.copy()))
+            return
         first_step = None
         if self._last_h is not None and self.tol.restart_step:
             # restart with the step size the last segment ended with (capped): saves the
