@@ -217,7 +217,7 @@ def _command_poly(schedule: Schedule, t: float) -> tuple[float, ...]:
 
 
 #: :func:`.kernels.pack_segment` of each phase code and tuple of armed triggers, commands 0
-_SEGMENT_TEMPLATES: dict[tuple[int, tuple[int, ...]], tuple[tuple[Trigger, ...], np.ndarray]] = {}
+_SEGMENT_TEMPLATES: dict[tuple[int, ...], tuple[tuple[Trigger, ...], np.ndarray]] = {}
 
 
 def _segment_template(code: int, triggers: Sequence[Trigger]) -> np.ndarray:
@@ -226,9 +226,10 @@ def _segment_template(code: int, triggers: Sequence[Trigger]) -> np.ndarray:
     :func:`segment_from_inputs` writes the time and the commands into a copy: the same array
     :func:`.kernels.pack_segment` builds, without validating the triggers at every segment.
     """
-    key = (code, tuple(id(trig) for trig in triggers))
+    # by identity: the entry holds the triggers, so no other object can take their ids
+    key = (code, *map(id, triggers))
     hit = _SEGMENT_TEMPLATES.get(key)
-    if hit is not None and all(a is b for a, b in zip(hit[0], triggers, strict=True)):
+    if hit is not None:
         return hit[1]
     zero = (0.0,) * 6
     S = kn.pack_segment(code, 0.0, zero, zero, triggers)

@@ -144,8 +144,9 @@ def run_scenario(scenario: Scenario, *, rate: float = 100.0, machine: Any | None
         # the whole run at once: the columns computed per piece of solution (Simulator.sample)
         values, phases = sim.sample(times)
         # the phase column from runs of one phase (an Enum's hash is Python code)
-        names = np.array([p.value for p, _ in groupby(phases)])
-        counts = [sum(1 for _ in run) for _, run in groupby(phases)]
+        runs = [(p.value, len(list(run))) for p, run in groupby(phases)]
+        names = np.array([name for name, _ in runs])
+        counts = [count for _, count in runs]
         for f in CSV_FIELDS:
             cols[f] = np.repeat(names, counts) if f == "phase" else values[f]
         n_rows = len(times)

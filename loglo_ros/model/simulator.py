@@ -267,7 +267,7 @@ class Simulator:
         self._g_new = np.zeros(0)    # compiled path: the guards at the end of the last step
         self._g_past = np.zeros(0)   # compiled path: 1 for each guard probed past its event
         # compiled path: (phase, trigger ids) -> (triggers, guards, directions, past flags)
-        self._guard_sets: dict[tuple[Phase, tuple[int, ...]], tuple[
+        self._guard_sets: dict[tuple[Phase | int, ...], tuple[
             tuple[Trigger, ...], list[_Guard], np.ndarray, np.ndarray]] = {}
         self._breaks: list[float] = []       # future times where inputs jump, sorted
         self._timed_payload: list[tuple[float, float]] = []
@@ -777,9 +777,10 @@ class Simulator:
         their flags "probed past the event" (tip guards) as float arrays for
         :mod:`.rodas` and :mod:`.locate`.
         """
-        key = (phase, tuple(id(trig) for trig in triggers))
+        # by identity: the entry holds the triggers, so no other object can take their ids
+        key: tuple[Phase | int, ...] = (phase, *map(id, triggers))
         hit = self._guard_sets.get(key)
-        if hit is not None and all(a is b for a, b in zip(hit[0], triggers, strict=True)):
+        if hit is not None:
             return hit[1], hit[2], hit[3]
         guards = self._make_guards(phase, triggers)
         gdir = np.array([g.direction for g in guards], dtype=float)
