@@ -84,6 +84,7 @@ __all__ = ["CSV_FIELDS", "HybridEvent", "ImpactOutcome", "SimState", "Simulator"
 _kn_phase2_torques = direct(kn.phase2_torques)
 _kn_torques = direct(kn.torques)
 _locate_step = direct(locate_step)
+_kn_guards = direct(kn.guards)
 
 #: brentq's relative tolerance of an event time (its smallest allowed, 4 eps)
 _BRENT_RTOL = 4 * float(np.finfo(float).eps)
@@ -283,6 +284,11 @@ class Simulator:
         self._last_h: float | None = None
         self._seg_bound = math.inf   # where the running segment was launched to end (s)
         self._batching = False       # inside batched_inputs: segments start on leaving it
+        self._starts = 0             # segment starts so far (_begin_segment calls)
+        # compiled path: (start, P, S, non-autonomous, triggers, guards at the start) of the
+        # phase-1 segment that _enter made for that start
+        self._entry_seg: tuple[int, ModelParams, np.ndarray, bool, list[Trigger],
+                               np.ndarray] | None = None
         self._pending = False        # a segment start waits for the end of the batch
         self._begin_segment(self._t, self._y, self._phase, check_entry=True)
 
@@ -666,6 +672,7 @@ class Simulator:
                        check_entry: bool) -> None:
         """Start integrating ``phase`` from (t, y) with the current inputs."""
         y = self._sync_kinematic(t, np.asarray(y, dtype=float).copy())
+        self._starts += 1
         # drop pieces that start after t (a restart in the middle of the last step)
         while self._pieces and self._pieces[-1].t0 > t:
             self._pieces.pop()
@@ -757,15 +764,19 @@ class Simulator:
                          first_step: float | None) -> None:
         """Start the compiled RODAS solver on a segment (guards compiled too)."""
         eng = self._compiled_model()
-        inp = self._inp
-        P = eng.params(inp.payload_mass)
-        triggers = self._armed_triggers()
-        S, nonauto = eng.segment(phase, t, inp, triggers)
+        entry = self._entry_seg
+        self._entry_seg = None
+        if phase is Phase.STABLE and entry is not None and entry[0] == self._starts:
+            _, P, S, nonauto, triggers, g = entry   # made by _enter for this start, at (t, y)
+        else:
+            P = eng.params(self._inp.payload_mass)
+            triggers = self._armed_triggers()
+            S, nonauto = eng.segment(phase, t, self._inp, triggers)
+            g = _segment_guards(t, y, P, S)
         self._seg = (P, S)
         self._guards, gdir, self._g_past = self._compiled_guards(phase, triggers)
-        g0 = eng.guard_values(t, y, P, S).tolist()   # each guard's fn at (t, y), in one call
-        self._g_old = g0
-        eng.solver.launch(t, y, t_bound, P, S, gdir, np.array(g0), first_step=first_step,
+        self._g_old = g.tolist()   # each guard's fn at (t, y)
+        eng.solver.launch(t, y, t_bound, P, S, gdir, g, first_step=first_step,
                           nonautonomous=nonauto)
         self._solver = eng.solver
 
@@ -806,7 +817,17 @@ class Simulator:
         """Entering phase 1 at rest: (19) may say the base tips at once (or both lift)."""
         if phase is not Phase.STABLE:
             return phase, y
-        m_f, m_r = resting_moments(self._ctx, self._inp, t, y)   # the two tip guards
+        if self.compiled:
+            # the tip guards are the first two of the phase-1 segment the launch will use
+            eng = self._compiled_model()
+            P = eng.params(self._inp.payload_mass)
+            triggers = self._armed_triggers()
+            S, nonauto = eng.segment(phase, t, self._inp, triggers)
+            g = _segment_guards(t, y, P, S)
+            self._entry_seg = (self._starts, P, S, nonauto, triggers, g)
+            m_f, m_r = float(g[0]), float(g[1])
+        else:
+            m_f, m_r = resting_moments(self._ctx, self._inp, t, y)   # the two tip guards
         new = select_phase(m_f, m_r)
         if new is Phase.STABLE:
             return phase, y
@@ -1212,6 +1233,13 @@ def _crossing(g: _Guard, a: float, b: float, t_old: float, t_new: float,
 
 #: the CSV field of each column of compiled.SAMPLE_COLUMNS (None: not a CSV column)
 _SAMPLE_TO_CSV = tuple(None if c in ("s_boom", "s_stick") else c for c in SAMPLE_COLUMNS)
+
+
+def _segment_guards(t: float, y: np.ndarray, P: ModelParams, S: np.ndarray) -> np.ndarray:
+    """Every guard of the compiled segment (P, S) at ``(t, y)`` (:func:`.kernels.guards`)."""
+    g = np.empty(kn.n_guards(S))
+    _kn_guards(t, as_state(y), P, S, g)
+    return g
 
 
 def _raise_brent(status: int, guard: str, t: float) -> None:
