@@ -245,6 +245,8 @@ class Simulator:
         self.hydraulics = bool(hydraulics)
         self._ctx = ModeContext(plant or make_plant(machine, self.slope),
                              machine.hydraulics if hydraulics else None)
+        # fixed for the simulator's life (tolerances and hydraulics do not change)
+        self._compiled_path = self.tol.method == "RODAS" and self._ctx.hyd is not None
         n = N_HYD if hydraulics else N_MECH
         y = np.zeros(n)
         y[Q4], y[Q5] = float(boom_angle), float(stick_angle)
@@ -460,7 +462,7 @@ class Simulator:
             raise ValueError(f"sample from t = {ts[0]} is before the current time {self._t}")
         cols = {f: np.empty(n) for f in CSV_FIELDS if f != "phase"}
         phases: list[Phase] = [Phase.STABLE] * n
-        if not self.compiled:  # scipy's dense output is read as each step is taken
+        if not self._compiled_path:  # scipy's dense output is read as each step is taken
             for i, t in enumerate(ts):
                 st = self.advance_to(float(t))
                 phases[i] = st.phase
@@ -702,7 +704,7 @@ class Simulator:
             # restart with the step size the last segment ended with (capped): saves the
             # solver's cautious start after every input change of a live run
             first_step = min(self._last_h, self.tol.restart_step, t_bound - t)
-        if self.compiled:
+        if self._compiled_path:
             self._launch_compiled(t, y, phase, t_bound, first_step)
         else:
             S = None
@@ -751,7 +753,7 @@ class Simulator:
     @property
     def compiled(self) -> bool:
         """True when segments run on the compiled RODAS path (method RODAS, hydraulics on)."""
-        return self.tol.method == "RODAS" and self._ctx.hyd is not None
+        return self._compiled_path
 
     @property
     def method(self) -> str:
@@ -817,7 +819,7 @@ class Simulator:
         """Entering phase 1 at rest: (19) may say the base tips at once (or both lift)."""
         if phase is not Phase.STABLE:
             return phase, y
-        if self.compiled:
+        if self._compiled_path:
             # the tip guards are the first two of the phase-1 segment the launch will use
             eng = self._compiled_model()
             P = eng.params(self._inp.payload_mass)
@@ -899,7 +901,7 @@ class Simulator:
         solver = self._solver
         if solver is None:  # frozen (overturned / both lift): the last piece is infinite
             return
-        if self.compiled:
+        if self._compiled_path:
             self._steps_compiled()
             return
         if solver.status == "finished":
