@@ -134,7 +134,7 @@ def run_scenario(scenario: Scenario, *, rate: float = 100.0, machine: Any | None
     sim = build_simulator(scenario, machine, tolerances=tolerances)
     sim.run_ahead_to(scenario.duration)  # offline: nothing changes the inputs from outside
     n = int(math.floor(scenario.duration * rate + 1e-9))
-    times = [k / rate for k in range(n + 1)]
+    times = (np.arange(n + 1) / rate).tolist()   # k / rate, as floats divide
     if times[-1] < scenario.duration - 1e-12:
         times.append(scenario.duration)
     bar = _progress(progress, scenario.duration, scenario.name)
