@@ -202,7 +202,9 @@ def locate_step(t_old: float, t_new: float, y0: np.ndarray, y1: np.ndarray, h2: 
     dense_at(tc, t_old, t_new, y0, y1, h2, h3, ye)
     t_past = t_hit
     if past[hit] != 0.0:
-        args = (hit, t_old, t_new, y0, y1, h2, h3, P, S, g, yp)
+        # int(): as the loop's index (numba would otherwise type the -1 of "no hit" as a
+        # literal here, and compile guard_on_step a second time)
+        args = (int(hit), t_old, t_new, y0, y1, h2, h3, P, S, g, yp)
         dt = dt0
         while True:
             t_past = min(t_hit + dt, t_new)

@@ -778,6 +778,8 @@ class Simulator:
         self._seg = (P, S)
         self._guards, gdir, self._g_past = self._compiled_guards(phase, triggers)
         self._g_old = g.tolist()   # each guard's fn at (t, y)
+        if not _LOCATE_LOADED:
+            _load_locate(t, y, P, S, gdir, self._g_past)
         eng.solver.launch(t, y, t_bound, P, S, gdir, g, first_step=first_step,
                           nonautonomous=nonauto)
         self._solver = eng.solver
@@ -1235,6 +1237,25 @@ def _crossing(g: _Guard, a: float, b: float, t_old: float, t_new: float,
 
 #: the CSV field of each column of compiled.SAMPLE_COLUMNS (None: not a CSV column)
 _SAMPLE_TO_CSV = tuple(None if c in ("s_boom", "s_stick") else c for c in SAMPLE_COLUMNS)
+
+
+_LOCATE_LOADED = False
+
+
+def _load_locate(t: float, y: np.ndarray, P: ModelParams, S: np.ndarray, gdir: np.ndarray,
+                 past: np.ndarray) -> None:
+    """Compile (or load from the cache) :func:`.locate.locate_step` once per process.
+
+    At the first launch of a compiled segment, so that it happens in ``engine.warm_up`` and
+    at a node's start, not at a live run's first event (the first compile takes seconds).
+    An empty step at (t, y) has no crossing.
+    """
+    global _LOCATE_LOADED
+    n, ng = y.shape[0], gdir.shape[0]
+    yy, zero = as_state(y), np.zeros(n)
+    _locate_step(t, t, yy, yy, zero, zero, P, S, gdir, past, 1e-12, _BRENT_RTOL, 1e-10,
+                 np.empty(ng), np.empty(n), np.empty(n))
+    _LOCATE_LOADED = True
 
 
 def _segment_guards(t: float, y: np.ndarray, P: ModelParams, S: np.ndarray) -> np.ndarray:
