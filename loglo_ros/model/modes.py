@@ -26,6 +26,8 @@
 from __future__ import annotations
 
 import enum
+import math
+import struct
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
@@ -160,13 +162,18 @@ def select_phase(moment_front: float, moment_rear: float) -> Phase:
     return Phase.BOTH_LIFT
 
 
+#: the kernel code of each moving phase
+_PHASE_CODES = {Phase.STABLE: kn.STABLE, Phase.TIP_FRONT: kn.TIP_FRONT,
+                Phase.TIP_REAR: kn.TIP_REAR}
+
+
 def phase_code(phase: Phase) -> int:
     """The kernel code of a moving phase (STABLE 1, TIP_FRONT 2, TIP_REAR 3)."""
-    codes = {Phase.STABLE: kn.STABLE, Phase.TIP_FRONT: kn.TIP_FRONT, Phase.TIP_REAR: kn.TIP_REAR}
-    if phase not in codes:
+    code = _PHASE_CODES.get(phase)
+    if code is None:
         raise ValueError(f"phase: the kernels integrate stable, tip_front and tip_rear only, "
                          f"got {phase!r}")
-    return codes[phase]
+    return code
 
 
 def segment_from_inputs(phase: Phase, t: float, inp: Inputs, triggers: Sequence[Trigger]
@@ -178,9 +185,59 @@ def segment_from_inputs(phase: Phase, t: float, inp: Inputs, triggers: Sequence[
     """
     if not isinstance(inp.boom_command, Schedule) or not isinstance(inp.stick_command, Schedule):
         raise TypeError("the hydraulic model's spool commands must be scenario.Schedule objects")
-    tb, cb = kn.schedule_poly(inp.boom_command, t, t_ref=t)
-    _, cs = kn.schedule_poly(inp.stick_command, t, t_ref=t)
-    return kn.pack_segment(phase_code(phase), tb, cb, cs, triggers)
+    t = float(t)
+    cb = _command_poly(inp.boom_command, t)
+    cs = _command_poly(inp.stick_command, t)
+    code = phase_code(phase)
+    if not all(map(math.isfinite, (t, *cb, *cs))):
+        return kn.pack_segment(code, t, cb, cs, triggers)   # its error names what is wrong
+    S = _segment_template(code, triggers).copy()
+    S[kn.S_T_REF] = t
+    S[kn.S_BOOM:kn.S_BOOM + 6] = cb
+    S[kn.S_STICK:kn.S_STICK + 6] = cs
+    return S
+
+
+#: 5 coefficients +0.0, bit for bit
+_ZERO_BITS = struct.pack("5d", 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+def _command_poly(schedule: Schedule, t: float) -> tuple[float, ...]:
+    """``schedule_poly(schedule, t, t_ref=t)[1]``: the command piece after ``t`` about ``t``.
+
+    A constant piece (the common case: held commands) is its own re-expansion; it skips
+    :func:`.kernels.shift_poly`, whose result it equals bit for bit (every coefficient past
+    the first a +0.0, the first not a -0.0, whose sign the shift would set from ``t - t0``).
+    """
+    t0, c = kn.schedule_poly(schedule, t)
+    c0 = c[0]
+    if struct.pack("5d", *c[1:]) == _ZERO_BITS and (c0 != 0.0 or math.copysign(1.0, c0) > 0.0):
+        return c
+    return kn.shift_poly(c, t - t0)
+
+
+#: :func:`.kernels.pack_segment` of each phase code and tuple of armed triggers, commands 0
+_SEGMENT_TEMPLATES: dict[tuple[int, ...], tuple[tuple[Trigger, ...], np.ndarray]] = {}
+
+
+def _segment_template(code: int, triggers: Sequence[Trigger]) -> np.ndarray:
+    """``S`` for phase ``code`` and ``triggers`` with t_ref and the commands 0 (packed once).
+
+    :func:`segment_from_inputs` writes the time and the commands into a copy: the same array
+    :func:`.kernels.pack_segment` builds, without validating the triggers at every segment.
+    """
+    # by identity: the entry holds the triggers, so no other object can take their ids
+    key = (code, *map(id, triggers))
+    hit = _SEGMENT_TEMPLATES.get(key)
+    if hit is not None:
+        return hit[1]
+    zero = (0.0,) * 6
+    S = kn.pack_segment(code, 0.0, zero, zero, triggers)
+    S.flags.writeable = False
+    if len(_SEGMENT_TEMPLATES) >= 64:
+        _SEGMENT_TEMPLATES.clear()
+    _SEGMENT_TEMPLATES[key] = (tuple(triggers), S)
+    return S
 
 
 # -- the plant: what the phase machine needs from the model --------------------------------

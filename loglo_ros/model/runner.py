@@ -113,14 +113,15 @@ def build_simulator(scenario: Scenario, machine: Machine | None = None, *,
     except ModelValidityError as exc:
         raise ConfigError(f"the initial pose cannot be held: {exc}", file=scenario.file,
                           key="initial") from exc
-    for circuit, sched in scenario.commands.items():
-        sim.set_command_schedule(circuit, sched)
-    for joint, sched in scenario.arm.items():
-        sim.set_joint_trajectory(joint, sched)
-    for ev in scenario.payload_events:
-        sim.add_payload_event(ev.t, ev.mass)
-    for trig in scenario.triggers:
-        sim.add_trigger(trig)
+    with sim.batched_inputs():   # one restart for all of them
+        for circuit, sched in scenario.commands.items():
+            sim.set_command_schedule(circuit, sched)
+        for joint, sched in scenario.arm.items():
+            sim.set_joint_trajectory(joint, sched)
+        for ev in scenario.payload_events:
+            sim.add_payload_event(ev.t, ev.mass)
+        for trig in scenario.triggers:
+            sim.add_trigger(trig)
     return sim
 
 
@@ -133,7 +134,7 @@ def run_scenario(scenario: Scenario, *, rate: float = 100.0, machine: Any | None
     sim = build_simulator(scenario, machine, tolerances=tolerances)
     sim.run_ahead_to(scenario.duration)  # offline: nothing changes the inputs from outside
     n = int(math.floor(scenario.duration * rate + 1e-9))
-    times = [k / rate for k in range(n + 1)]
+    times = (np.arange(n + 1) / rate).tolist()   # k / rate, as floats divide
     if times[-1] < scenario.duration - 1e-12:
         times.append(scenario.duration)
     bar = _progress(progress, scenario.duration, scenario.name)
@@ -143,8 +144,9 @@ def run_scenario(scenario: Scenario, *, rate: float = 100.0, machine: Any | None
         # the whole run at once: the columns computed per piece of solution (Simulator.sample)
         values, phases = sim.sample(times)
         # the phase column from runs of one phase (an Enum's hash is Python code)
-        names = np.array([p.value for p, _ in groupby(phases)])
-        counts = [sum(1 for _ in run) for _, run in groupby(phases)]
+        runs = [(p.value, len(list(run))) for p, run in groupby(phases)]
+        names = np.array([name for name, _ in runs])
+        counts = [count for _, count in runs]
         for f in CSV_FIELDS:
             cols[f] = np.repeat(names, counts) if f == "phase" else values[f]
         n_rows = len(times)

@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import copy
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -31,6 +32,7 @@ from .hydraulics import cylinder_kinematics, stall_torque, steady_state_pressure
 from .integrators import Tolerances, make_scipy_solver, relaunch_lsoda
 from .jit import direct
 from .kernels import ModelParams
+from .locate import CONVERGED, CONVERR, NAN_VALUE, locate_step
 from .modes import (
     MOVING,
     N_HYD,
@@ -58,8 +60,6 @@ from .modes import (
     as_state,
     guard_overturn,
     guard_pivot_lift,
-    guard_tip_front,
-    guard_tip_rear,
     guard_touchdown,
     kinematic_arm,
     mode_energy,
@@ -83,6 +83,11 @@ __all__ = ["CSV_FIELDS", "HybridEvent", "ImpactOutcome", "SimState", "Simulator"
 
 _kn_phase2_torques = direct(kn.phase2_torques)
 _kn_torques = direct(kn.torques)
+_locate_step = direct(locate_step)
+_kn_guards = direct(kn.guards)
+
+#: brentq's relative tolerance of an event time (its smallest allowed, 4 eps)
+_BRENT_RTOL = 4 * float(np.finfo(float).eps)
 
 
 # -- records ------------------------------------------------------------------------------
@@ -240,6 +245,8 @@ class Simulator:
         self.hydraulics = bool(hydraulics)
         self._ctx = ModeContext(plant or make_plant(machine, self.slope),
                              machine.hydraulics if hydraulics else None)
+        # fixed for the simulator's life (tolerances and hydraulics do not change)
+        self._compiled_path = self.tol.method == "RODAS" and self._ctx.hyd is not None
         n = N_HYD if hydraulics else N_MECH
         y = np.zeros(n)
         y[Q4], y[Q5] = float(boom_angle), float(stick_angle)
@@ -260,6 +267,11 @@ class Simulator:
         self._horizon = -math.inf    # offline: how far the compiled solver may run ahead
         self._guards: list[_Guard] = []
         self._g_old: list[float] = []
+        self._g_new = np.zeros(0)    # compiled path: the guards at the end of the last step
+        self._g_past = np.zeros(0)   # compiled path: 1 for each guard probed past its event
+        # compiled path: (phase, trigger ids) -> (triggers, guards, directions, past flags)
+        self._guard_sets: dict[tuple[Phase | int, ...], tuple[
+            tuple[Trigger, ...], list[_Guard], np.ndarray, np.ndarray]] = {}
         self._breaks: list[float] = []       # future times where inputs jump, sorted
         self._timed_payload: list[tuple[float, float]] = []
         self._triggers: list[Trigger] = []
@@ -273,6 +285,13 @@ class Simulator:
         self.nfev = 0
         self._last_h: float | None = None
         self._seg_bound = math.inf   # where the running segment was launched to end (s)
+        self._batching = False       # inside batched_inputs: segments start on leaving it
+        self._starts = 0             # segment starts so far (_begin_segment calls)
+        # compiled path: (start, P, S, non-autonomous, triggers, guards at the start) of the
+        # phase-1 segment that _enter made for that start
+        self._entry_seg: tuple[int, ModelParams, np.ndarray, bool, list[Trigger],
+                               np.ndarray] | None = None
+        self._pending = False        # a segment start waits for the end of the batch
         self._begin_segment(self._t, self._y, self._phase, check_entry=True)
 
     # -- public API ------------------------------------------------------------------------
@@ -370,6 +389,29 @@ class Simulator:
         self._triggers.append(trigger)
         self._restart_here()
 
+    @contextmanager
+    def batched_inputs(self) -> Iterator[None]:
+        """Set several inputs at the current time with one restart of the integration.
+
+        Inside the ``with`` block schedules, trajectories, triggers and payload events are
+        recorded as usual but the segment they change is started once, when the block is
+        left (each call would otherwise set the next segment up: the guards, the compiled
+        segment, a triggers check, only for the next call to replace it). The result is the
+        same: the triggers that hold at the current time fire then, in the order they were
+        added. No :meth:`advance_to` inside the block.
+        """
+        if self._batching:
+            yield
+            return
+        self._batching = True
+        try:
+            yield
+        finally:
+            self._batching = False
+            if self._pending:
+                self._pending = False
+                self._restart_here()
+
     def run_ahead_to(self, t: float) -> None:
         """Offline runs: let the compiled solver integrate ahead up to ``t`` (s) in long batches.
 
@@ -386,6 +428,8 @@ class Simulator:
         t = float(t)
         if t < self._t - 1e-12:
             raise ValueError(f"advance_to({t}) is before the current time {self._t}")
+        if self._batching:
+            raise RuntimeError("advance_to inside batched_inputs: leave the block first")
         self._target = t
         while self._pieces[-1].t1 < t:
             self._step()
@@ -418,7 +462,7 @@ class Simulator:
             raise ValueError(f"sample from t = {ts[0]} is before the current time {self._t}")
         cols = {f: np.empty(n) for f in CSV_FIELDS if f != "phase"}
         phases: list[Phase] = [Phase.STABLE] * n
-        if not self.compiled:  # scipy's dense output is read as each step is taken
+        if not self._compiled_path:  # scipy's dense output is read as each step is taken
             for i, t in enumerate(ts):
                 st = self.advance_to(float(t))
                 phases[i] = st.phase
@@ -432,28 +476,30 @@ class Simulator:
         pieces = list(self._pieces)
         starts = np.array([p.t0 for p in pieces])
         which = np.maximum(np.searchsorted(starts, ts, side="right") - 1, 0)
-        k = 0
-        while k < n:
-            j = k
-            while j < n and which[j] == which[k]:
-                j += 1
+        # runs of samples on one piece: [edges[r], edges[r + 1])
+        edges = [0, *(np.flatnonzero(np.diff(which)) + 1).tolist(), n]
+        # the compiled pieces' columns, in the order of SAMPLE_COLUMNS, copied out at the end
+        block = np.empty((n, len(_SAMPLE_TO_CSV)))
+        frozen: list[tuple[int, int, _Piece]] = []
+        for k, j in zip(edges[:-1], edges[1:], strict=True):
             piece = pieces[int(which[k])]
             phases[k:j] = [piece.phase] * (j - k)
             if self._ctx.hyd is not None and piece.phase in MOVING \
                     and isinstance(piece.sol, DenseSteps):
-                out = self._compiled_model().sample(ts[k:j], piece.t0, piece.t1, piece.sol,
-                                                    piece.phase, piece.inp)
-                for c, column in enumerate(_SAMPLE_TO_CSV):
-                    if column is not None:
-                        cols[column][k:j] = out[:, c]
-                cols["t"][k:j] = ts[k:j]
+                block[k:j] = self._compiled_model().sample(ts[k:j], piece.t0, piece.t1,
+                                                           piece.sol, piece.phase, piece.inp)
                 cols["payload_mass"][k:j] = piece.inp.payload_mass
             else:
-                for i in range(k, j):
-                    s = self._state_at(float(ts[i]), piece, ())
-                    for name, col in cols.items():
-                        col[i] = float(getattr(s, name))
-            k = j
+                frozen.append((k, j, piece))
+        for c, column in enumerate(_SAMPLE_TO_CSV):
+            if column is not None:
+                cols[column] = np.ascontiguousarray(block[:, c])
+        cols["t"] = ts.copy()
+        for k, j, piece in frozen:   # sample by sample, over what the block left unset
+            for i in range(k, j):
+                st = self._state_at(float(ts[i]), piece, ())
+                for name, col in cols.items():
+                    col[i] = float(getattr(st, name))
         last = self._current_piece(t_end)
         self._t = max(self._t, t_end)
         self._y = last.y(t_end).copy()
@@ -479,6 +525,7 @@ class Simulator:
         other._pieces = [copy.copy(p) for p in self._pieces]
         other._lsoda = None  # never share a solver object between copies
         other._engine = None
+        other._guard_sets = {}   # their functions read the segment of the simulator made them
         other._restart_here()
         return other
 
@@ -627,6 +674,7 @@ class Simulator:
                        check_entry: bool) -> None:
         """Start integrating ``phase`` from (t, y) with the current inputs."""
         y = self._sync_kinematic(t, np.asarray(y, dtype=float).copy())
+        self._starts += 1
         # drop pieces that start after t (a restart in the middle of the last step)
         while self._pieces and self._pieces[-1].t0 > t:
             self._pieces.pop()
@@ -647,26 +695,30 @@ class Simulator:
                 self._consumed_breaks.append(tb)
         t_bound = self._breaks[0] if self._breaks else t + 1.0e6
         self._seg_bound = t_bound
+        if self._batching:   # batched_inputs: the segment starts once, on leaving the batch
+            self._pending = True
+            self._pieces.append(_Piece(t, t, phase, self._inp, None, y.copy()))
+            return
         first_step = None
         if self._last_h is not None and self.tol.restart_step:
             # restart with the step size the last segment ended with (capped): saves the
             # solver's cautious start after every input change of a live run
             first_step = min(self._last_h, self.tol.restart_step, t_bound - t)
-        if self.compiled:
+        if self._compiled_path:
             self._launch_compiled(t, y, phase, t_bound, first_step)
         else:
             S = None
             if self._ctx.hyd is not None:
                 S = segment_from_inputs(phase, t, self._inp, self._armed_triggers())
                 self._seg = (segment_params(self._ctx, self._inp), S)
-            self._guards = self._make_guards(phase)
+            self._guards = self._make_guards(phase, self._armed_triggers())
             counted = self._counting(mode_rhs(phase, self._ctx, self._inp, S))
             self._solver = self._launch(counted, t, y, t_bound, first_step)
             self._g_old = [g.fn(t, y) for g in self._guards]
         self._pieces.append(_Piece(t, t, phase, self._inp, None, y.copy()))
-        # a trigger that already holds fires now
-        for g in self._guards:
-            if g.kind is GuardKind.TRIGGER and g.fn(t, y) > 0.0:
+        # a trigger that already holds fires now (_g_old: the guards at (t, y))
+        for g, value in zip(self._guards, self._g_old, strict=True):
+            if g.kind is GuardKind.TRIGGER and value > 0.0:
                 assert g.trigger is not None
                 self._fire_trigger(g.trigger, t, y)
                 return
@@ -701,7 +753,7 @@ class Simulator:
     @property
     def compiled(self) -> bool:
         """True when segments run on the compiled RODAS path (method RODAS, hydraulics on)."""
-        return self.tol.method == "RODAS" and self._ctx.hyd is not None
+        return self._compiled_path
 
     @property
     def method(self) -> str:
@@ -714,17 +766,44 @@ class Simulator:
                          first_step: float | None) -> None:
         """Start the compiled RODAS solver on a segment (guards compiled too)."""
         eng = self._compiled_model()
-        inp = self._inp
-        P = eng.params(inp.payload_mass)
-        S, nonauto = eng.segment(phase, t, inp, self._armed_triggers())
+        entry = self._entry_seg
+        self._entry_seg = None
+        if phase is Phase.STABLE and entry is not None and entry[0] == self._starts:
+            _, P, S, nonauto, triggers, g = entry   # made by _enter for this start, at (t, y)
+        else:
+            P = eng.params(self._inp.payload_mass)
+            triggers = self._armed_triggers()
+            S, nonauto = eng.segment(phase, t, self._inp, triggers)
+            g = _segment_guards(t, y, P, S)
         self._seg = (P, S)
-        self._guards = self._make_guards(phase)
-        g0 = [g.fn(t, y) for g in self._guards]
-        self._g_old = g0
-        eng.solver.launch(t, y, t_bound, P, S, np.array([g.direction for g in self._guards],
-                                                        dtype=float),
-                          np.array(g0), first_step=first_step, nonautonomous=nonauto)
+        self._guards, gdir, self._g_past = self._compiled_guards(phase, triggers)
+        self._g_old = g.tolist()   # each guard's fn at (t, y)
+        if not _LOCATE_LOADED:
+            _load_locate(t, y, P, S, gdir, self._g_past)
+        eng.solver.launch(t, y, t_bound, P, S, gdir, g, first_step=first_step,
+                          nonautonomous=nonauto)
         self._solver = eng.solver
+
+    def _compiled_guards(self, phase: Phase, triggers: Sequence[Trigger]
+                         ) -> tuple[list[_Guard], np.ndarray, np.ndarray]:
+        """The compiled path's guards of ``phase`` with ``triggers`` armed, made once per set.
+
+        Returns the guards (their functions read the running segment), their directions and
+        their flags "probed past the event" (tip guards) as float arrays for
+        :mod:`.rodas` and :mod:`.locate`.
+        """
+        # by identity: the entry holds the triggers, so no other object can take their ids
+        key: tuple[Phase | int, ...] = (phase, *map(id, triggers))
+        hit = self._guard_sets.get(key)
+        if hit is not None:
+            return hit[1], hit[2], hit[3]
+        guards = self._make_guards(phase, triggers)
+        gdir = np.array([g.direction for g in guards], dtype=float)
+        past = np.array([1.0 if g.kind is GuardKind.TIP else 0.0 for g in guards])
+        if len(self._guard_sets) >= 64:
+            self._guard_sets.clear()
+        self._guard_sets[key] = (tuple(triggers), guards, gdir, past)
+        return guards, gdir, past
 
     def _armed_triggers(self) -> list[Trigger]:
         """The triggers watched in the next segment, in guard order (``after`` satisfied)."""
@@ -742,8 +821,17 @@ class Simulator:
         """Entering phase 1 at rest: (19) may say the base tips at once (or both lift)."""
         if phase is not Phase.STABLE:
             return phase, y
-        m_f = guard_tip_front(self._ctx, self._inp, t, y)
-        m_r = guard_tip_rear(self._ctx, self._inp, t, y)
+        if self._compiled_path:
+            # the tip guards are the first two of the phase-1 segment the launch will use
+            eng = self._compiled_model()
+            P = eng.params(self._inp.payload_mass)
+            triggers = self._armed_triggers()
+            S, nonauto = eng.segment(phase, t, self._inp, triggers)
+            g = _segment_guards(t, y, P, S)
+            self._entry_seg = (self._starts, P, S, nonauto, triggers, g)
+            m_f, m_r = float(g[0]), float(g[1])
+        else:
+            m_f, m_r = resting_moments(self._ctx, self._inp, t, y)   # the two tip guards
         new = select_phase(m_f, m_r)
         if new is Phase.STABLE:
             return phase, y
@@ -752,34 +840,48 @@ class Simulator:
         self._record(kind, t, phase, new, y, z, detail=f"M_f={m_f:.6g} M_r={m_r:.6g}")
         return new, z
 
-    def _make_guards(self, phase: Phase) -> list[_Guard]:
+    def _make_guards(self, phase: Phase, triggers: Sequence[Trigger]) -> list[_Guard]:
+        """The guards of a segment in ``phase`` (``triggers``: the armed ones), in kernel order.
+
+        Hydraulic model: each reads its value from the compiled guards of the segment
+        (:func:`.kernels.guards`, one call gives all of them); kinematic mode: the named guard
+        functions of :mod:`.modes` and the triggers' margins.
+        """
         ctx, inp = self._ctx, self._inp
-        gs: list[_Guard] = []
+        if phase is Phase.STABLE:
+            specs = [("tip_front", -1, GuardKind.TIP), ("tip_rear", +1, GuardKind.TIP)]
+        else:
+            specs = [("touchdown", -1 if phase is Phase.TIP_FRONT else +1, GuardKind.TOUCHDOWN),
+                     ("overturn", +1, GuardKind.OVERTURN), ("pivot_lift", -1, GuardKind.LIFT)]
+        if ctx.hyd is not None:
+            gs = [_Guard(name, self._segment_guard(i), d, kind)
+                  for i, (name, d, kind) in enumerate(specs)]
+            k = len(gs)
+            gs += [_Guard(f"trigger:{trig.name}", self._segment_guard(k + j), +1,
+                          GuardKind.TRIGGER, trig) for j, trig in enumerate(triggers)]
+            return gs
+        fns: list[Callable[[float, np.ndarray], float]]
         if phase is Phase.STABLE:
             # guard_tip_front and guard_tip_rear, sharing one evaluation of the moments
             both = _LastValue(lambda t, y: resting_moments(ctx, inp, t, y))
-            gs.append(_Guard("tip_front", lambda t, y: both(t, y)[0], -1, GuardKind.TIP))
-            gs.append(_Guard("tip_rear", lambda t, y: both(t, y)[1], +1, GuardKind.TIP))
+            fns = [lambda t, y: both(t, y)[0], lambda t, y: both(t, y)[1]]
         else:
             edge = phase
-            gs.append(_Guard("touchdown", lambda t, y: guard_touchdown(ctx, inp, t, y),
-                             -1 if edge is Phase.TIP_FRONT else +1, GuardKind.TOUCHDOWN))
-            gs.append(_Guard("overturn", lambda t, y: guard_overturn(edge, ctx, inp, t, y),
-                             +1, GuardKind.OVERTURN))
-            gs.append(_Guard("pivot_lift",
-                             lambda t, y: guard_pivot_lift(edge, ctx, inp, t, y), -1,
-                             GuardKind.LIFT))
-        for trig in self._armed_triggers():
-            gs.append(_Guard(f"trigger:{trig.name}", self._trigger_fn(trig), +1,
-                             GuardKind.TRIGGER,
-                             trig))
-        if ctx.hyd is not None:
-            # the hydraulic model's guards are the compiled ones (one call gives all of them)
-            eng = self._compiled_model()
+            fns = [lambda t, y: guard_touchdown(ctx, inp, t, y),
+                   lambda t, y: guard_overturn(edge, ctx, inp, t, y),
+                   lambda t, y: guard_pivot_lift(edge, ctx, inp, t, y)]
+        gs = [_Guard(name, fn, d, kind) for (name, d, kind), fn in zip(specs, fns, strict=True)]
+        gs += [_Guard(f"trigger:{trig.name}", self._trigger_fn(trig), +1, GuardKind.TRIGGER,
+                      trig) for trig in triggers]
+        return gs
+
+    def _segment_guard(self, i: int) -> Callable[[float, np.ndarray], float]:
+        """Guard ``i`` of the running segment as a function of (t, y) (compiled guards)."""
+        def fn(t: float, y: np.ndarray) -> float:
             assert self._seg is not None
             P, S = self._seg
-            gs = [replace(g, fn=_guard_value(eng, P, S, i)) for i, g in enumerate(gs)]
-        return gs
+            return float(self._compiled_model().guard_values(t, y, P, S)[i])
+        return fn
 
     def _trigger_fn(self, trig: Trigger) -> Callable[[float, np.ndarray], float]:
         ctx, inp = self._ctx, self._inp
@@ -801,7 +903,7 @@ class Simulator:
         solver = self._solver
         if solver is None:  # frozen (overturned / both lift): the last piece is infinite
             return
-        if self.compiled:
+        if self._compiled_path:
             self._steps_compiled()
             return
         if solver.status == "finished":
@@ -847,18 +949,45 @@ class Simulator:
             self._pieces.append(_Piece(float(s.buf_t[0, 0]), float(s.buf_t[k - 1, 1]),
                                        self._phase, self._inp, DenseSteps(s, 0, k), _NO_Y))
         if status == GUARD:
-            t_old, t_new = float(s.buf_t[n - 1, 0]), float(s.buf_t[n - 1, 1])
-            y_old = s.buf_y0[n - 1].copy()
-            y_new = s.buf_y1[n - 1].copy()
-            sol = DenseSteps(s, n - 1, n)
-            self._g_old = [g.fn(t_old, y_old) for g in self._guards]
-            g_new = [g.fn(t_new, y_new) for g in self._guards]
-            finished = t_new >= s.t_bound
-            if not self._finish_step(t_old, t_new, y_new, sol, g_new, finished) \
-                    and not finished:
-                s.g_old[:] = g_new   # a false alarm (grazing): carry on from this step
+            if not self._locate_compiled(s, n - 1) and s.buf_t[n - 1, 1] < s.t_bound:
+                s.g_old[:] = self._g_new   # a false alarm (grazing): carry on from this step
         elif status == FINISHED:
             self._at_break(s.t, s.y.copy())
+
+    def _locate_compiled(self, s: Any, row: int) -> bool:
+        """The guard step ``row`` of the compiled solver ``s``: locate and handle its crossing.
+
+        One compiled call (:func:`.locate.locate_step`) brackets every guard, finds the roots
+        as scipy's ``brentq`` would, the earliest one, the state there and (tip guards) just
+        past it. True if there was a crossing; without one the step is appended as a piece
+        (and a finished segment breaks); the guards at its end are left in ``_g_new``.
+        """
+        t_old, t_new = float(s.buf_t[row, 0]), float(s.buf_t[row, 1])
+        assert self._seg is not None
+        P, S = self._seg
+        ng = len(self._guards)
+        g_new, ye, yp = np.empty(ng), np.empty(s.n), np.empty(s.n)
+        te, i, tp, status = _locate_step(
+            t_old, t_new, s.buf_y0[row], s.buf_y1[row], s.buf_h2[row], s.buf_h3[row], P, S,
+            s.gdir, self._g_past, self.tol.event_xtol, _BRENT_RTOL, self.tol.past_event,
+            g_new, ye, yp)
+        if status != CONVERGED:
+            _raise_brent(status, self._guards[i].name, te)
+        self._g_new = g_new
+        sol = DenseSteps(s, row, row + 1)
+        last = self._pieces[-1]
+        if last.sol is None and last.t1 == last.t0:
+            self._pieces.pop()
+        finished = t_new >= s.t_bound
+        if i < 0:
+            self._pieces.append(_Piece(t_old, t_new, self._phase, self._inp, sol, _NO_Y))
+            self._g_old = g_new.tolist()
+            if finished:
+                self._at_break(t_new, s.buf_y1[row].copy())
+            return False
+        self._pieces.append(_Piece(t_old, te, self._phase, self._inp, sol, _NO_Y))
+        self._handle_at(self._guards[i], te, ye, lambda: (tp, yp))
+        return True
 
     def _finish_step(self, t_old: float, t_new: float, y_new: np.ndarray,
                      sol: Callable[[float], np.ndarray], g_new: list[float],
@@ -926,17 +1055,26 @@ class Simulator:
 
     def _handle(self, g: _Guard, te: float, sol: Callable[[float], np.ndarray],
                 t_end: float) -> None:
-        ye = np.asarray(sol(te)).copy()
+        """The crossing of ``g`` at ``te`` on a scipy step (``sol``, ending at ``t_end``)."""
+        self._handle_at(g, te, np.asarray(sol(te)).copy(),
+                        lambda: self._just_past(g, te, sol, t_end))
+
+    def _handle_at(self, g: _Guard, te: float, ye: np.ndarray,
+                   past: Callable[[], tuple[float, np.ndarray]]) -> None:
+        """The event of guard ``g`` crossing at ``te`` (s) in state ``ye``: reset, new segment.
+
+        ``past()``: the first probe time after ``te`` where ``g`` has strictly changed sign
+        and the state there (asked for by the tip guards only).
+        """
         phase = self._phase
         if g.kind is GuardKind.TRIGGER:
             assert g.trigger is not None
             self._fire_trigger(g.trigger, te, ye)
             return
         if g.kind is GuardKind.TIP:
-            tp, yp = self._just_past(g, te, sol, t_end)
+            tp, yp = past()
             self._pieces[-1].t1 = tp
-            m_f = guard_tip_front(self._ctx, self._inp, tp, yp)
-            m_r = guard_tip_rear(self._ctx, self._inp, tp, yp)
+            m_f, m_r = resting_moments(self._ctx, self._inp, tp, yp)
             new = select_phase(m_f, m_r)
             if new is Phase.STABLE:  # grazing: the guard came back; carry on in phase 1
                 self._begin_segment(tp, yp, phase, check_entry=False)
@@ -1001,8 +1139,11 @@ class Simulator:
         if ke is None:
             ke0 = mode_energy(self._ctx.plant, before, y0, self._inp.payload_mass)[0] \
                 if before in MOVING else 0.0
-            ke1 = mode_energy(self._ctx.plant, after, y1, self._inp.payload_mass)[0] \
-                if after in MOVING else ke0
+            if after is before and (y1 is y0 or np.array_equal(y1, y0)):
+                ke1 = ke0   # a trigger or a payload change: the same state, the same energy
+            else:
+                ke1 = mode_energy(self._ctx.plant, after, y1, self._inp.payload_mass)[0] \
+                    if after in MOVING else ke0
             ke = (ke0, ke1)
         self._events.append(HybridEvent(
             t=float(t), kind=kind, phase_before=before, phase_after=after,
@@ -1098,12 +1239,41 @@ def _crossing(g: _Guard, a: float, b: float, t_old: float, t_new: float,
 _SAMPLE_TO_CSV = tuple(None if c in ("s_boom", "s_stick") else c for c in SAMPLE_COLUMNS)
 
 
-def _guard_value(eng: CompiledModel, P: ModelParams, S: np.ndarray, i: int
-                 ) -> Callable[[float, np.ndarray], float]:
-    """Guard ``i`` of the segment (P, S) as a function of (t, y), from the compiled guards."""
-    def fn(t: float, y: np.ndarray) -> float:
-        return float(eng.guard_values(t, y, P, S)[i])
-    return fn
+_LOCATE_LOADED = False
+
+
+def _load_locate(t: float, y: np.ndarray, P: ModelParams, S: np.ndarray, gdir: np.ndarray,
+                 past: np.ndarray) -> None:
+    """Compile (or load from the cache) :func:`.locate.locate_step` once per process.
+
+    At the first launch of a compiled segment, so that it happens in ``engine.warm_up`` and
+    at a node's start, not at a live run's first event (the first compile takes seconds).
+    An empty step at (t, y) has no crossing.
+    """
+    global _LOCATE_LOADED
+    n, ng = y.shape[0], gdir.shape[0]
+    yy, zero = as_state(y), np.zeros(n)
+    _locate_step(t, t, yy, yy, zero, zero, P, S, gdir, past, 1e-12, _BRENT_RTOL, 1e-10,
+                 np.empty(ng), np.empty(n), np.empty(n))
+    _LOCATE_LOADED = True
+
+
+def _segment_guards(t: float, y: np.ndarray, P: ModelParams, S: np.ndarray) -> np.ndarray:
+    """Every guard of the compiled segment (P, S) at ``(t, y)`` (:func:`.kernels.guards`)."""
+    g = np.empty(kn.n_guards(S))
+    _kn_guards(t, as_state(y), P, S, g)
+    return g
+
+
+def _raise_brent(status: int, guard: str, t: float) -> None:
+    """The error scipy's ``brentq`` raises for a :mod:`.locate` failure of ``guard`` at ``t``."""
+    if status == NAN_VALUE:
+        raise ValueError(f"guard {guard}: the function value at x={t} is NaN; solver cannot "
+                         "continue.")
+    if status == CONVERR:
+        raise RuntimeError(f"guard {guard}: failed to converge after 100 iterations, "
+                           f"value is {t}.")
+    raise ValueError(f"guard {guard}: f(a) and f(b) must have different signs")
 
 
 def _edge_name(phase: Phase) -> str:
