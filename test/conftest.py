@@ -1,6 +1,8 @@
-"""Shared pytest configuration: the opt-in flag for long soak and load runs, numba warm-up."""
+"""Shared pytest configuration: the opt-in flag for long soak and load runs, numba warm-up,
+the live scenario runs that several test modules read (``live_runs``)."""
 
 import pytest
+from live_run import LiveRuns
 
 
 def pytest_sessionstart(session: pytest.Session) -> None:
@@ -31,3 +33,10 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     for item in items:
         if "soak" in item.keywords:
             item.add_marker(skip)
+
+
+@pytest.fixture(scope="session")
+def live_runs(tmp_path_factory: pytest.TempPathFactory) -> LiveRuns:
+    """The live runs of :data:`live_run.SHARED_RUNS`: ``live_runs.get(name)`` plays the
+    scenario on first use and returns the same run to every later user in the session."""
+    return LiveRuns(tmp_path_factory)

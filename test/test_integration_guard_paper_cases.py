@@ -8,34 +8,22 @@ test_cli_paper_cases.py keep those stories.
 """
 
 import math
-import os
-import zlib
 
 import numpy as np
 import pytest
-
-from loglo_ros import ros
-from loglo_ros.demo import Recorder, plan, play
+from live_run import LENIENT, live_play
 
 SPEED = 1.0
-LENIENT = {"stale_periods": 25}
 
 
 @pytest.mark.parametrize("name", ["paper_case1_horizontal", "paper_case2_slope"])
 def test_the_guard_keeps_the_live_paper_case_under_half_a_degree(name, tmp_path):
-    domain = 50 + (os.getpid() * 29 + zlib.crc32(name.encode())) % 50
-    ros.init(args=[], domain_id=domain)
-    rec = Recorder(keep_records=True)
     writers = []
-    try:
-        res = play(rec, plan(name, speed=SPEED, monitor=LENIENT, guard=True),
-                   domain_id=domain, log_dir=tmp_path, timeout=150.0,
-                   on_update=lambda t0: writers.append(
-                       (rec.count_publishers("/boom/valve_command"),
-                        rec.count_publishers("/joint_states"))))
-    finally:
-        rec.destroy_node()
-        ros.try_shutdown()
+    rec, res = live_play(name, log_dir=tmp_path, speed=SPEED, timeout=150.0, monitor=LENIENT,
+                         guard=True, keep_records=True,
+                         on_update=lambda rec, t0: writers.append(
+                             (rec.count_publishers("/boom/valve_command"),
+                              rec.count_publishers("/joint_states"))))
     # only the guard drives the valves and only our sim_node publishes the machine (another
     # session's nodes on the same domain id would show here, and its tilt would be recorded)
     assert max(w[0] for w in writers) == 1, f"{max(writers)} writers on boom/valve_command"

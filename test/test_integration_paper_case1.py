@@ -15,39 +15,22 @@ the 200 kN m front margin at the start.
 """
 
 import math
-import os
-import zlib
 
 import numpy as np
 import pytest
 
-from loglo_ros import ros
-from loglo_ros.demo import Recorder, plan, play
 from loglo_ros.model.runner import run_scenario
 from loglo_ros.model.scenario import load_scenario
 from loglo_ros.paths import scenario_file
 
-SPEED = 2.0
 DT = 0.01
-# Staleness is tested on its own (test_integration_monitor_node.py); here a simulator
-# stalled by a busy machine for a few ticks must not count as a warning.
-LENIENT = {"stale_periods": 25}
 
 
 @pytest.fixture(scope="module")
-def runs(tmp_path_factory):
-    log_dir = tmp_path_factory.mktemp("case1_logs")
-    domain = 50 + (os.getpid() * 23 + zlib.crc32(b"case1")) % 50
-    ros.init(args=[], domain_id=domain)
-    rec = Recorder(keep_records=False)
-    try:
-        res = play(rec, plan("paper_case1_horizontal", speed=SPEED, monitor=LENIENT),
-                   domain_id=domain, log_dir=log_dir, timeout=120.0)
-    finally:
-        rec.destroy_node()
-        ros.try_shutdown()
+def runs(live_runs):
+    run = live_runs.get("paper_case1_horizontal")
     offline = run_scenario(load_scenario(scenario_file("paper_case1_horizontal")), rate=100.0)
-    return rec, res, offline, log_dir
+    return run.rec, run.result, offline, run.log_dir
 
 
 def _live_tilt(rec):

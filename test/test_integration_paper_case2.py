@@ -15,32 +15,17 @@ warning's hold.
 """
 
 import math
-import os
-import zlib
 
 import pytest
 
-from loglo_ros import ros
-from loglo_ros.demo import Recorder, plan, play
 from loglo_ros.nodes.tip_report import report_from_recorder
-
-SPEED = 2.0
-LENIENT = {"stale_periods": 25}  # as in test_integration_paper_case1.py
 
 
 @pytest.fixture(scope="module")
-def report(tmp_path_factory):
-    log_dir = tmp_path_factory.mktemp("case2_logs")
-    domain = 50 + (os.getpid() * 29 + zlib.crc32(b"case2")) % 50
-    ros.init(args=[], domain_id=domain)
-    rec = Recorder(keep_records=False)
-    try:
-        res = play(rec, plan("paper_case2_slope", speed=SPEED, monitor=LENIENT),
-                   domain_id=domain, log_dir=log_dir, timeout=120.0)
-    finally:
-        rec.destroy_node()
-        ros.try_shutdown()
-    assert res.completed and res.exit_codes["scenario_player"] == 0
+def report(live_runs):
+    run = live_runs.get("paper_case2_slope")
+    assert run.result.completed and run.result.exit_codes["scenario_player"] == 0
+    rec = run.rec
     return report_from_recorder(rec, rec.values("/joint_states").t[0]), rec
 
 

@@ -6,37 +6,12 @@ warning stays false, the state stays ``stable`` and the simulator never leaves p
 """
 
 import math
-import os
-import zlib
-
-import pytest
-
-from loglo_ros import ros
-from loglo_ros.demo import Recorder, plan, play
-
-# Staleness is tested on its own (test_integration_monitor_node.py); here a simulator
-# stalled by a busy machine for a few ticks must not count as a warning.
-LENIENT = {"stale_periods": 25}
 
 
-@pytest.fixture(scope="module")
-def run(tmp_path_factory):
-    log_dir = tmp_path_factory.mktemp("stable_logs")
-    domain = 50 + (os.getpid() * 29 + zlib.crc32(b"stable")) % 50
-    ros.init(args=[], domain_id=domain)
-    rec = Recorder(keep_records=False)
-    try:
-        res = play(rec, plan("stable_pick_and_place", speed=2.0, monitor=LENIENT), domain_id=domain,
-                   log_dir=log_dir, timeout=90.0)
-    finally:
-        rec.destroy_node()
-        ros.try_shutdown()
-    return rec, res
-
-
-def test_a_stable_scenario_never_warns(run):
-    rec, res = run
-    assert res.completed
+def test_a_stable_scenario_never_warns(live_runs):
+    run = live_runs.get("stable_pick_and_place")
+    rec = run.rec
+    assert run.result.completed
     states = rec.values("/tipover/state")
     first = next(i for i, v in enumerate(states.v) if v == "stable")
     assert set(states.v[first:]) == {"stable"}, states.v[first:]

@@ -1,0 +1,60 @@
+"""DDS domain ids for the tests that start nodes: never one id for two test processes at once.
+
+Live tests from different checkouts (or two pytest runs of one) run on one machine at the
+same time; a domain id picked from a hash alone can repeat, and then one run records the
+other's nodes. :func:`domain_for` starts from a hash of the checkout, the process and the
+test's tag (so runs spread over the range), and holds the id with an exclusive ``flock`` on
+``<lock dir>/<id>.lock`` for as long as the test uses it: another process that hashes to a
+held id moves on to the next free one. The kernel drops the lock when the holder exits, even
+killed, so a crashed run leaves nothing to clean up.
+"""
+
+import fcntl
+import os
+import tempfile
+import zlib
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+#: The node tests' domain ids (``loglo-ros demo`` picks from 1..49, the runtime tests' peers
+#: from 100..229).
+LIVE_DOMAINS = range(50, 100)
+#: Where the holds are: one lock file per domain id, shared by every checkout on the machine.
+LOCK_DIR = Path(tempfile.gettempdir()) / "loglo_ros_test_domains"
+CHECKOUT = str(Path(__file__).resolve().parents[1])
+
+
+def first_choice(tag: str, *, checkout: str = CHECKOUT, pid: int | None = None,
+                 span: range = LIVE_DOMAINS) -> int:
+    """The id of ``span`` that ``tag`` tries first in ``checkout``'s process ``pid``."""
+    key = f"{checkout}\0{os.getpid() if pid is None else pid}\0{tag}".encode()
+    return span[zlib.crc32(key) % len(span)]
+
+
+@contextmanager
+def domain_for(tag: str, *, span: range = LIVE_DOMAINS, lock_dir: Path = LOCK_DIR,
+               checkout: str = CHECKOUT, pid: int | None = None) -> Iterator[int]:
+    """Hold a domain id of ``span`` for the ``with`` block: the first free one from
+    :func:`first_choice` on (``pid``: this process's unless given).
+
+    Raises RuntimeError naming ``lock_dir`` when every id of ``span`` is held.
+    """
+    lock_dir.mkdir(parents=True, exist_ok=True)
+    start = span.index(first_choice(tag, checkout=checkout, pid=pid, span=span))
+    for k in range(len(span)):
+        domain = span[(start + k) % len(span)]
+        fd = os.open(lock_dir / f"{domain}.lock", os.O_RDWR | os.O_CREAT, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:  # another test process (or this one) holds it
+            os.close(fd)
+            continue
+        try:
+            yield domain
+        finally:
+            fcntl.flock(fd, fcntl.LOCK_UN)
+            os.close(fd)
+        return
+    raise RuntimeError(f"every test domain id {span.start}..{span.stop - 1} is held (lock "
+                       f"files in {lock_dir}): {len(span)} live tests run at once")
