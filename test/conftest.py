@@ -1,7 +1,11 @@
 """Shared pytest configuration: the opt-in flag for long soak and load runs, numba warm-up,
-the live scenario runs that several test modules read (``live_runs``)."""
+the live scenario runs that several test modules read (``live_runs``), a held DDS domain id
+for each live test (``live_domain``)."""
+
+from collections.abc import Iterator
 
 import pytest
+from domains import domain_for
 from live_run import LiveRuns
 
 
@@ -40,3 +44,11 @@ def live_runs(tmp_path_factory: pytest.TempPathFactory) -> LiveRuns:
     """The live runs of :data:`live_run.SHARED_RUNS`: ``live_runs.get(name)`` plays the
     scenario on first use and returns the same run to every later user in the session."""
     return LiveRuns(tmp_path_factory)
+
+
+@pytest.fixture
+def live_domain(request: pytest.FixtureRequest) -> Iterator[int]:
+    """A DDS domain id held for this test alone (:func:`domains.domain_for`), released after
+    the fixtures that use it are torn down."""
+    with domain_for(request.node.name) as domain:
+        yield domain

@@ -6,9 +6,7 @@ guard sends the machine. Waits are deadlines on received data.
 """
 
 import math
-import os
 import time
-import zlib
 
 import pytest
 
@@ -24,9 +22,9 @@ LENIENT_MONITOR = {"stale_periods": 15}
 
 
 @pytest.fixture
-def loop(request, tmp_path):
+def loop(live_domain, tmp_path):
     """(recorder, processes dict, machine-command log) with sim, monitor and guard up."""
-    domain = 50 + (os.getpid() * 17 + zlib.crc32(request.node.name.encode())) % 50
+    domain = live_domain
     ros.init(args=[], domain_id=domain)
     rec = Recorder(keep_records=False)
     sent = []  # (monotonic receive time, value) of stick/valve_command
@@ -132,8 +130,8 @@ def test_advisory_mode_sends_the_operator_commands_and_publishes_its_advice(loop
     assert "advisory: would intervene" in procs["guard"].log()
 
 
-def test_a_bad_parameter_at_start_is_a_clear_error(tmp_path):
-    domain = 50 + (os.getpid() * 19) % 50
+def test_a_bad_parameter_at_start_is_a_clear_error(tmp_path, live_domain):
+    domain = live_domain
     p = launch_node("guard_node", params={"margin_slow": 1.0, "margin_stop": 2.0},
                     domain_id=domain, log_dir=tmp_path)
     deadline = time.monotonic() + 60.0

@@ -6,8 +6,6 @@ starts assuming 5000 kg (initial_payload_mass), weighs the load from the
 ``tipover/load_utilisation`` with it, and reports both in ``/diagnostics``.
 """
 
-import os
-import zlib
 
 from loglo_ros import ros
 from loglo_ros.capacity.model_api import default_machine_file, load_machine
@@ -18,8 +16,9 @@ from loglo_ros.demo import Recorder, launch_node, spin_until, stop_all
 Q4, Q5, MASS = 0.5, -1.4, 2000.0
 
 
-def test_monitor_publishes_utilisation_and_the_estimated_payload_from_sim_pressures(tmp_path):
-    domain = 50 + (os.getpid() * 31 + zlib.crc32(b"monitor_capacity")) % 50
+def test_monitor_publishes_utilisation_and_the_estimated_payload_from_sim_pressures(
+        tmp_path, live_domain):
+    domain = live_domain
     ros.init(args=[], domain_id=domain)
     rec = Recorder(keep_records=False)
     sim = mon = None

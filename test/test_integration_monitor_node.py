@@ -3,9 +3,7 @@ inputs are dropped with a log line naming the field and counted; stale inputs fa
 """
 
 import math
-import os
 import time
-import zlib
 
 import pytest
 
@@ -20,8 +18,8 @@ Q4, Q5 = math.radians(50.0), math.radians(-130.0)
 
 
 @pytest.fixture
-def rig(request, tmp_path):
-    domain = 50 + (os.getpid() * 17 + zlib.crc32(request.node.name.encode())) % 50
+def rig(live_domain, tmp_path):
+    domain = live_domain
     ros.init(args=[], domain_id=domain)
     rec = Recorder(keep_records=False)
     mon = launch_node("monitor_node", domain_id=domain, log_dir=tmp_path, params={

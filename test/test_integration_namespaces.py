@@ -1,9 +1,7 @@
 """Two machines side by side in namespaces m1 and m2: no cross-talk."""
 
 import math
-import os
 import time
-import zlib
 
 import pytest
 
@@ -29,8 +27,8 @@ def _spin_all(recs, cond, timeout, what):
 
 
 @pytest.fixture
-def two(request, tmp_path):
-    domain = 50 + (os.getpid() * 19 + zlib.crc32(request.node.name.encode())) % 50
+def two(live_domain, tmp_path):
+    domain = live_domain
     ros.init(args=[], domain_id=domain)
     recs = {ns: Recorder(namespace=ns, keep_records=False, name=f"rec_{ns}") for ns in POSES}
     procs = []

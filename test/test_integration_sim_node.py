@@ -5,9 +5,7 @@ with plain publishers; waits are deadlines on received data, never sleeps.
 """
 
 import math
-import os
 import time
-import zlib
 
 import pytest
 
@@ -20,14 +18,10 @@ Float64 = ros.std_msgs.msg.Float64
 Empty = ros.std_msgs.msg.Empty
 
 
-def _domain(request, salt=0):
-    return 50 + (os.getpid() * 13 + salt + zlib.crc32(request.node.name.encode())) % 50
-
-
 @pytest.fixture
-def bench(request, tmp_path):
+def bench(live_domain, tmp_path):
     """(recorder node, start(params) -> process) on a fresh domain; stops everything."""
-    domain = _domain(request)
+    domain = live_domain
     ros.init(args=[], domain_id=domain)
     rec = Recorder(keep_records=False)
     procs = []
