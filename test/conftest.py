@@ -3,10 +3,10 @@ the live scenario runs that several test modules read (``live_runs``), a held DD
 for each live test (``live_domain``)."""
 
 from collections.abc import Iterator
+from typing import Any
 
 import pytest
 from domains import domain_for
-from live_run import LiveRuns
 
 
 def pytest_sessionstart(session: pytest.Session) -> None:
@@ -40,9 +40,12 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
 
 
 @pytest.fixture(scope="session")
-def live_runs(tmp_path_factory: pytest.TempPathFactory) -> LiveRuns:
-    """The live runs of :data:`live_run.SHARED_RUNS`: ``live_runs.get(name)`` plays the
-    scenario on first use and returns the same run to every later user in the session."""
+def live_runs(tmp_path_factory: pytest.TempPathFactory) -> Any:
+    """The live runs of :data:`live_run.SHARED_RUNS` (a :class:`live_run.LiveRuns`):
+    ``live_runs.get(name)`` plays the scenario on first use and returns the same run to
+    every later user in the session."""
+    from live_run import LiveRuns  # the ROS seam, only for the sessions that run nodes
+
     return LiveRuns(tmp_path_factory)
 
 
