@@ -6,9 +6,10 @@ import math
 import time
 
 import pytest
+from live_run import recording
 
 from loglo_ros import ros
-from loglo_ros.demo import Recorder, launch_node, spin_until, stop_all
+from loglo_ros.demo import launch_node, spin_until, stop_all
 from loglo_ros.nodes import topics as tp
 from loglo_ros.nodes.diagnostics import Level, level_from_msg
 
@@ -17,23 +18,26 @@ Float64 = ros.std_msgs.msg.Float64
 Q4, Q5 = math.radians(50.0), math.radians(-130.0)
 
 
-@pytest.fixture
-def rig(live_domain, tmp_path):
-    domain = live_domain
-    ros.init(args=[], domain_id=domain)
-    rec = Recorder(keep_records=False)
-    mon = launch_node("monitor_node", domain_id=domain, log_dir=tmp_path, params={
-        "boom_joint": "boom_joint", "stick_joint": "arm_joint",  # a real machine's names
-        "diagnostic_period": 0.2, "expected_rate_hz": 50.0, "stale_periods": 3})
-    js_pub = rec.create_publisher(JointState, tp.JOINT_STATES, tp.qos_for(ros, tp.JOINT_STATES))
-    tilt_pub = rec.create_publisher(Float64, tp.BASE_TILT, tp.qos_for(ros, tp.BASE_TILT))
-    spin_until(rec, lambda: "/tipover/state" in rec.latest
-               and js_pub.get_subscription_count() > 0, timeout=60.0, procs=[mon],
-               what="monitor_node to come up")
-    yield rec, mon, js_pub, tilt_pub
-    stop_all([mon])
-    rec.destroy_node()
-    ros.try_shutdown()
+@pytest.fixture(scope="module")
+def rig(tmp_path_factory):
+    """(recorder, monitor_node, feeder): one monitor for every test of the module, fed by one
+    Feeder so the stamps run on from test to test; each test reads only what follows its own
+    start (statuses, log lines, samples), so it holds whichever tests ran before it."""
+    with recording("monitor_node_inputs") as (rec, domain):
+        mon = launch_node("monitor_node", domain_id=domain,
+                          log_dir=tmp_path_factory.mktemp("monitor_node"), params={
+            "boom_joint": "boom_joint", "stick_joint": "arm_joint",  # a real machine's names
+            "diagnostic_period": 0.2, "expected_rate_hz": 50.0, "stale_periods": 3})
+        try:
+            js_pub = rec.create_publisher(JointState, tp.JOINT_STATES,
+                                          tp.qos_for(ros, tp.JOINT_STATES))
+            tilt_pub = rec.create_publisher(Float64, tp.BASE_TILT, tp.qos_for(ros, tp.BASE_TILT))
+            spin_until(rec, lambda: "/tipover/state" in rec.latest
+                       and js_pub.get_subscription_count() > 0, timeout=60.0, procs=[mon],
+                       what="monitor_node to come up")
+            yield rec, mon, Feeder(rec, js_pub, tilt_pub)
+        finally:
+            stop_all([mon])
 
 
 class Feeder:
@@ -119,27 +123,33 @@ def _future(f):
     (_future, "future_stamp", "ahead of the clock"),
 ])
 def test_a_bad_joint_state_is_dropped_logged_and_counted(rig, bad, kind, line):
-    rec, mon, js_pub, tilt_pub = rig
-    f = Feeder(rec, js_pub, tilt_pub)
+    rec, mon, f = rig
     if kind == "future_stamp":
-        f.t = time.time()  # wall-clock stamps, so "far in the future" means something
+        f.t = max(f.t, time.time())  # wall-clock stamps, so "far in the future" means something
+    before = _statuses(rec)
+    dropped_before = int(before[-1][2]["dropped"]) if before else 0
+    log_start = len(mon.log())
+    n_margins = len(rec.values("/tipover/front_margin").v)
     f.run(0.6, bad=bad)
-    spin_until(rec, lambda: any(v.get(f"dropped_{kind}") == "1" for _, _, v, _ in
-                                _statuses(rec)), timeout=5.0,
-               what=f"dropped_{kind} = 1 in /diagnostics")
-    lvl, msg, vals, hw = next(s for s in _statuses(rec) if s[2].get(f"dropped_{kind}") == "1")
+
+    def mine():  # the statuses since this test's start
+        return _statuses(rec)[len(before):]
+
+    spin_until(rec, lambda: any(v.get(f"dropped_{kind}") == "1" for _, _, v, _ in mine()),
+               timeout=5.0, what=f"dropped_{kind} = 1 in /diagnostics")
+    lvl, msg, vals, hw = next(s for s in mine() if s[2].get(f"dropped_{kind}") == "1")
     assert lvl is Level.WARN and "dropped" in msg and kind in msg
-    assert vals["dropped"] == "1" and hw == "cat215b"
-    spin_until(rec, lambda: line in mon.log(), timeout=5.0, what="the log line")
+    assert int(vals["dropped"]) == dropped_before + 1 and hw == "cat215b"
+    spin_until(rec, lambda: line in mon.log()[log_start:], timeout=5.0, what="the log line")
     assert "ignoring unmapped joints ['swing']" in mon.log()
     # the good samples around the bad one were assessed (30 sent in 0.6 s)
-    assert len(rec.values("/tipover/front_margin").v) >= 20
-    assert "stable" in rec.values("/tipover/state").v
+    assert len(rec.values("/tipover/front_margin").v) - n_margins >= 20
+    assert _latched(rec)[0] == "stable"
 
 
 def test_stale_inputs_raise_the_warning_and_data_clears_it(rig):
-    rec, mon, js_pub, tilt_pub = rig
-    f = Feeder(rec, js_pub, tilt_pub)
+    rec, mon, f = rig
+    log_start = len(mon.log())
     f.run(0.5)
     spin_until(rec, lambda: _latched(rec) == ("stable", False), timeout=5.0, what="stable")
     # Inputs stop: within stale_periods / expected_rate_hz (60 ms) plus a watch period.
@@ -155,7 +165,8 @@ def test_stale_inputs_raise_the_warning_and_data_clears_it(rig):
     assert "no valid input: joint_states" in msg or "no valid input: base_tilt" in msg
     assert set(vals["stale_inputs"].split(",")) <= {"joint_states", "base_tilt"}
     assert vals["warning"] == "true"
-    assert "inputs stale (" in mon.log() and "warning raised" in mon.log()
+    log = mon.log()[log_start:]
+    assert "inputs stale (" in log and "warning raised" in log
     f.run(0.3)
     spin_until(rec, lambda: _latched(rec) == ("stable", False), timeout=5.0,
                what="stable again, warning cleared")
