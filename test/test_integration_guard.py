@@ -9,9 +9,10 @@ import math
 import time
 
 import pytest
+from live_run import recording
 
 from loglo_ros import ros
-from loglo_ros.demo import Recorder, launch_node, spin_until, stop_all
+from loglo_ros.demo import launch_node, spin_until, stop_all
 from loglo_ros.nodes import topics as tp
 from loglo_ros.nodes.diagnostics import level_from_msg
 
@@ -22,40 +23,36 @@ LENIENT_MONITOR = {"stale_periods": 15}
 
 
 @pytest.fixture
-def loop(live_domain, tmp_path):
+def loop(request, tmp_path):
     """(recorder, processes dict, machine-command log) with sim, monitor and guard up."""
-    domain = live_domain
-    ros.init(args=[], domain_id=domain)
-    rec = Recorder(keep_records=False)
-    sent = []  # (monotonic receive time, value) of stick/valve_command
+    with recording(request.node.name) as (rec, domain):
+        sent = []  # (monotonic receive time, value) of stick/valve_command
 
-    rec.create_subscription(Float64, tp.STICK_COMMAND,
-                            lambda m: sent.append((time.monotonic(), m.data)),
-                            tp.qos_for(ros, tp.STICK_COMMAND))
-    procs = {}
+        rec.create_subscription(Float64, tp.STICK_COMMAND,
+                                lambda m: sent.append((time.monotonic(), m.data)),
+                                tp.qos_for(ros, tp.STICK_COMMAND))
+        procs = {}
 
-    def start(**guard_params):
-        procs["monitor"] = launch_node("monitor_node", params=LENIENT_MONITOR,
-                                       domain_id=domain, log_dir=tmp_path)
-        procs["sim"] = launch_node("sim_node", domain_id=domain, log_dir=tmp_path)
-        guard_params.setdefault("initial_payload_mass", 5000.0)
-        guard_params.setdefault("diagnostic_period", 0.2)
-        procs["guard"] = launch_node("guard_node", params=guard_params, domain_id=domain,
-                                     log_dir=tmp_path)
-        spin_until(rec, lambda: ("/guard/state" in rec.latest and rec.js_stamp is not None
-                                 and "/tipover/state" in rec.latest),
-                   timeout=90.0, procs=list(procs.values()),
-                   what="sim_node, monitor_node and guard_node to come up")
-        pub = {c: rec.create_publisher(Float64, n, tp.qos_for(ros, n)) for c, n in
-               (("boom", tp.OPERATOR_BOOM_COMMAND), ("stick", tp.OPERATOR_STICK_COMMAND))}
-        spin_until(rec, lambda: all(p.get_subscription_count() > 0 for p in pub.values()),
-                   timeout=20.0, what="the guard's operator subscriptions")
-        return pub
+        def start(**guard_params):
+            procs["monitor"] = launch_node("monitor_node", params=LENIENT_MONITOR,
+                                           domain_id=domain, log_dir=tmp_path)
+            procs["sim"] = launch_node("sim_node", domain_id=domain, log_dir=tmp_path)
+            guard_params.setdefault("initial_payload_mass", 5000.0)
+            guard_params.setdefault("diagnostic_period", 0.2)
+            procs["guard"] = launch_node("guard_node", params=guard_params, domain_id=domain,
+                                         log_dir=tmp_path)
+            spin_until(rec, lambda: ("/guard/state" in rec.latest and rec.js_stamp is not None
+                                     and "/tipover/state" in rec.latest),
+                       timeout=90.0, procs=list(procs.values()),
+                       what="sim_node, monitor_node and guard_node to come up")
+            pub = {c: rec.create_publisher(Float64, n, tp.qos_for(ros, n)) for c, n in
+                   (("boom", tp.OPERATOR_BOOM_COMMAND), ("stick", tp.OPERATOR_STICK_COMMAND))}
+            spin_until(rec, lambda: all(p.get_subscription_count() > 0 for p in pub.values()),
+                       timeout=20.0, what="the guard's operator subscriptions")
+            return pub
 
-    yield rec, start, procs, sent
-    stop_all(procs.values())
-    rec.destroy_node()
-    ros.try_shutdown()
+        yield rec, start, procs, sent
+        stop_all(procs.values())
 
 
 def _operate(rec, pub, boom, stick, seconds, *, until=None, rate=50.0):

@@ -6,42 +6,37 @@ starts assuming 5000 kg (initial_payload_mass), weighs the load from the
 ``tipover/load_utilisation`` with it, and reports both in ``/diagnostics``.
 """
 
+from live_run import recording
 
-from loglo_ros import ros
 from loglo_ros.capacity.model_api import default_machine_file, load_machine
 from loglo_ros.capacity.pose import Pose
 from loglo_ros.capacity.static import capacity_at
-from loglo_ros.demo import Recorder, launch_node, spin_until, stop_all
+from loglo_ros.demo import launch_node, spin_until, stop_all
 
 Q4, Q5, MASS = 0.5, -1.4, 2000.0
 
 
-def test_monitor_publishes_utilisation_and_the_estimated_payload_from_sim_pressures(
-        tmp_path, live_domain):
-    domain = live_domain
-    ros.init(args=[], domain_id=domain)
-    rec = Recorder(keep_records=False)
-    sim = mon = None
-    try:
-        sim = launch_node("sim_node", domain_id=domain, log_dir=tmp_path, params={
-            "initial_boom_angle": Q4, "initial_stick_angle": Q5,
-            "initial_payload_mass": MASS, "hydraulics": True})
-        mon = launch_node("monitor_node", domain_id=domain, log_dir=tmp_path, params={
-            "tilt_source": "joint_states", "initial_payload_mass": 5000.0,
-            "diagnostic_period": 0.2, "stale_periods": 25, "predict_rate_hz": 0.0})
+def test_monitor_publishes_utilisation_and_the_estimated_payload_from_sim_pressures(tmp_path):
+    with recording("monitor_capacity") as (rec, domain):
+        sim = mon = None
+        try:
+            sim = launch_node("sim_node", domain_id=domain, log_dir=tmp_path, params={
+                "initial_boom_angle": Q4, "initial_stick_angle": Q5,
+                "initial_payload_mass": MASS, "hydraulics": True})
+            mon = launch_node("monitor_node", domain_id=domain, log_dir=tmp_path, params={
+                "tilt_source": "joint_states", "initial_payload_mass": 5000.0,
+                "diagnostic_period": 0.2, "stale_periods": 25, "predict_rate_hz": 0.0})
 
-        def seen() -> bool:
-            est = rec.values("/tipover/estimated_payload").v
-            return len(est) > 20 and any(
-                kv.key == "estimated_payload" for arr in rec.values("/diagnostics").v
-                for s in arr.status if s.name.startswith("monitor_node") for kv in s.values)
+            def seen() -> bool:
+                est = rec.values("/tipover/estimated_payload").v
+                return len(est) > 20 and any(
+                    kv.key == "estimated_payload" for arr in rec.values("/diagnostics").v
+                    for s in arr.status if s.name.startswith("monitor_node") for kv in s.values)
 
-        spin_until(rec, seen, timeout=40.0, procs=[sim, mon],
-                   what="estimated payload and its diagnostics")
-    finally:
-        stop_all([p for p in (mon, sim) if p is not None])
-        rec.destroy_node()
-        ros.try_shutdown()
+            spin_until(rec, seen, timeout=40.0, procs=[sim, mon],
+                       what="estimated payload and its diagnostics")
+        finally:
+            stop_all([p for p in (mon, sim) if p is not None])
     est = rec.values("/tipover/estimated_payload").v
     assert all(abs(m - MASS) <= max(0.05 * MASS, 100.0) for m in est[-10:]), est[-10:]
     util = rec.values("/tipover/load_utilisation").v

@@ -8,9 +8,10 @@ import math
 import time
 
 import pytest
+from live_run import recording
 
 from loglo_ros import ros
-from loglo_ros.demo import Recorder, launch_node, spin_until, stop_all
+from loglo_ros.demo import launch_node, spin_until, stop_all
 from loglo_ros.nodes import topics as tp
 from loglo_ros.nodes.diagnostics import Level, level_from_msg
 
@@ -19,25 +20,21 @@ Empty = ros.std_msgs.msg.Empty
 
 
 @pytest.fixture
-def bench(live_domain, tmp_path):
+def bench(request, tmp_path):
     """(recorder node, start(params) -> process) on a fresh domain; stops everything."""
-    domain = live_domain
-    ros.init(args=[], domain_id=domain)
-    rec = Recorder(keep_records=False)
-    procs = []
+    with recording(request.node.name) as (rec, domain):
+        procs = []
 
-    def start(**params):
-        params.setdefault("diagnostic_period", 0.2)
-        p = launch_node("sim_node", params=params, domain_id=domain, log_dir=tmp_path)
-        procs.append(p)
-        spin_until(rec, lambda: "/model/phase" in rec.latest and rec.js_stamp is not None,
-                   timeout=60.0, procs=procs, what="sim_node to publish")
-        return p
+        def start(**params):
+            params.setdefault("diagnostic_period", 0.2)
+            p = launch_node("sim_node", params=params, domain_id=domain, log_dir=tmp_path)
+            procs.append(p)
+            spin_until(rec, lambda: "/model/phase" in rec.latest and rec.js_stamp is not None,
+                       timeout=60.0, procs=procs, what="sim_node to publish")
+            return p
 
-    yield rec, start
-    stop_all(procs)
-    rec.destroy_node()
-    ros.try_shutdown()
+        yield rec, start
+        stop_all(procs)
 
 
 def _publish_for(rec, pub, value, seconds, rate=50.0):
