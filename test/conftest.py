@@ -1,6 +1,12 @@
-"""Shared pytest configuration: the opt-in flag for long soak and load runs, numba warm-up."""
+"""Shared pytest configuration: the opt-in flag for long soak and load runs, numba warm-up,
+the live scenario runs that several test modules read (``live_runs``), a held DDS domain id
+for each live test (``live_domain``)."""
+
+from collections.abc import Iterator
+from typing import Any
 
 import pytest
+from domains import domain_for
 
 
 def pytest_sessionstart(session: pytest.Session) -> None:
@@ -31,3 +37,21 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     for item in items:
         if "soak" in item.keywords:
             item.add_marker(skip)
+
+
+@pytest.fixture(scope="session")
+def live_runs(tmp_path_factory: pytest.TempPathFactory) -> Any:
+    """The live runs of :data:`live_run.SHARED_RUNS` (a :class:`live_run.LiveRuns`):
+    ``live_runs.get(name)`` plays the scenario on first use and returns the same run to
+    every later user in the session."""
+    from live_run import LiveRuns  # the ROS seam, only for the sessions that run nodes
+
+    return LiveRuns(tmp_path_factory)
+
+
+@pytest.fixture
+def live_domain(request: pytest.FixtureRequest) -> Iterator[int]:
+    """A DDS domain id held for this test alone (:func:`domains.domain_for`), released after
+    the fixtures that use it are torn down."""
+    with domain_for(request.node.name) as domain:
+        yield domain
