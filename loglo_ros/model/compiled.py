@@ -12,12 +12,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import numba as nb
 import numpy as np
 
 from . import jacobian, kernels
 from .integrators import Tolerances
-from .jit import direct, flush_stale
+from .jit import direct, entry, flush_stale
 from .modes import Inputs, Phase, Plant, phase_code, segment_from_inputs
 from .rodas import DenseSteps, Rodas, dense_many, run
 from .scenario import Trigger
@@ -25,7 +24,7 @@ from .scenario import Trigger
 __all__ = ["SAMPLE_COLUMNS", "CompiledModel", "sample_steps"]
 
 
-@nb.njit(cache=True)
+@entry
 def _run_hydraulic(y: np.ndarray, P: kernels.ModelParams, S: np.ndarray, st: np.ndarray,
                    t_bound: float, t_stop: float, rtol: float, atol: np.ndarray,
                    max_step: float, nonautonomous: bool, gdir: np.ndarray, g_old: np.ndarray,
@@ -51,7 +50,7 @@ SAMPLE_COLUMNS = ("base_tilt", "boom_angle", "stick_angle", "base_tilt_rate", "b
                   "stick_command")
 
 
-@nb.njit(cache=True)
+@entry
 def sample_steps(ts: np.ndarray, t0: float, t1: float, buf_t: np.ndarray, buf_y0: np.ndarray,
                  buf_y1: np.ndarray, buf_h2: np.ndarray, buf_h3: np.ndarray,
                  P: kernels.ModelParams, S: np.ndarray, out: np.ndarray) -> None:
@@ -81,7 +80,7 @@ def sample_steps(ts: np.ndarray, t0: float, t1: float, buf_t: np.ndarray, buf_y0
         out[i, ny + kernels.N_OUTPUTS + 1] = us
 
 
-flush_stale((_run_hydraulic, sample_steps))
+flush_stale()
 
 _run = direct(_run_hydraulic)   # one per process: its entry point is found once
 _guards = direct(kernels.guards)

@@ -6,36 +6,144 @@ scalars, decorated with :func:`jit`: ``numba.njit(cache=True)``, no fastmath, no
 The Python path and the compiled path run the same functions; ``NUMBA_DISABLE_JIT=1`` runs
 them as plain Python (for debugging and coverage).
 
+Why a kernel has no CPython wrapper of its own: numba gives every compiled function a
+wrapper that unboxes its arguments from Python objects (and a C-ABI one). For a function of
+the parameter record (~120 floats in nested tuples) the wrappers are ~95 % of its LLVM IR,
+and numba links, re-optimises and re-emits them with the function's code in every caller
+that calls it: most of a first run's compile time went there. A :func:`jit` function is
+therefore compiled without wrappers, for calls from compiled code only; a call from Python
+goes to its *Python entry* (:func:`python_entry`), a cached one-line function that calls it
+from compiled code (the kernel's code is linked into it, so the same machine code runs).
+Functions called from Python only (the compiled integrator's entry points) use
+:func:`entry`.
+
 numba checks a cached function against the file that defines it only. The model's compiled
 functions call each other across files (the simulator's right-hand side calls the hydraulics,
 the chains and the stability measures), so a change to one file alone would leave the others'
 caches running the old code. :func:`flush_stale` keeps a digest of every file that defines a
-:func:`jit` function next to each cache and flushes the caches built from another digest.
+:func:`jit` function next to each cache and flushes the caches built from another digest
+(the digest is computed once per process).
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
+import inspect
+import threading
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any, TypeVar, cast
 
 import numba
 import numpy as np
+from numba.core.registry import CPUDispatcher
 
-__all__ = ["compiled_functions", "direct", "flush_if_stale", "flush_stale", "jit", "jit_inline",
-           "model_sources", "source_digest"]
+__all__ = ["compiled_functions", "direct", "entry", "flush_if_stale", "flush_stale", "jit",
+           "jit_inline", "kernel", "model_sources", "python_entry", "source_digest"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
 _REGISTRY: list[Any] = []
 
 
-def jit(fn: F) -> F:
-    """``numba.njit(cache=True)`` with the type of ``fn`` kept (for mypy) and registered."""
-    dispatcher = numba.njit(cache=True)(fn)
-    _REGISTRY.append(dispatcher)
+class _Kernel(CPUDispatcher):
+    """A numba dispatcher compiled without the CPython and C wrappers (see the module doc).
+
+    Compiled code calls it as any numba function; a call from Python goes to
+    :func:`python_entry` of it (numba would otherwise call a wrapper that does not exist).
+    """
+
+    def __call__(self, *args: Any, **kws: Any) -> Any:
+        return python_entry(self)(*args, **kws)
+
+
+#: numba's decorator and configuration, untyped where its stubs lack the options used here
+_njit: Any = numba.njit
+_config: Any = numba.config
+
+#: the wrappers a kernel is compiled without (see the module doc)
+_NO_WRAPPERS = {"no_cpython_wrapper": True, "no_cfunc_wrapper": True}
+
+
+def kernel(fn: F, *, cache: bool = True, inline: bool = False) -> F:
+    """``fn`` compiled by numba for calls from compiled code (no wrappers), registered.
+
+    ``cache``: numba's disk cache (:func:`flush_stale` checks it); ``inline``: numba inlines
+    it into each caller (``inline="always"``). With ``NUMBA_DISABLE_JIT=1``, ``fn`` itself.
+    """
+    if _config.DISABLE_JIT:
+        return fn
+    opts: dict[str, Any] = {"nopython": True, "inline": "always" if inline else "never",
+                            **_NO_WRAPPERS}
+    dispatcher = _Kernel(py_func=fn, locals={}, targetoptions=opts)
+    if cache:
+        dispatcher.enable_caching()
+        _REGISTRY.append(dispatcher)
     return cast(F, dispatcher)
+
+
+def jit(fn: F) -> F:
+    """:func:`kernel` with the disk cache: a model equation (type of ``fn`` kept for mypy)."""
+    return kernel(fn)
+
+
+def entry(fn: F) -> F:
+    """``numba.njit(cache=True)`` for a function called from Python only, registered.
+
+    It keeps numba's CPython wrapper (the Python call) but not the C-ABI one (unused).
+    """
+    dispatcher = _njit(cache=True, no_cfunc_wrapper=True)(fn)
+    if hasattr(dispatcher, "overloads"):
+        _REGISTRY.append(dispatcher)
+    return cast(F, dispatcher)
+
+
+#: the Python entry of each kernel (by id; kernels live as long as their modules)
+_ENTRIES: dict[int, Any] = {}
+_ENTRIES_LOCK = threading.Lock()
+
+
+def python_entry(fn: Any) -> Any:
+    """The function Python calls for the :func:`kernel` ``fn``: a compiled one-liner.
+
+    ``def <name>__py(<fn's parameters>): return fn(<the same>)``, compiled by :func:`entry`
+    (cached on disk next to ``fn``'s, under its own name) unless ``fn`` is not cached; made
+    once per kernel and checked by :func:`flush_stale` when made. Anything else is returned
+    as it is.
+    """
+    if not isinstance(fn, _Kernel):
+        return fn
+    hit = _ENTRIES.get(id(fn))
+    if hit is not None:
+        return hit
+    with _ENTRIES_LOCK:
+        hit = _ENTRIES.get(id(fn))
+        if hit is None:
+            hit = _ENTRIES[id(fn)] = _make_entry(fn)
+    return hit
+
+
+def _make_entry(fn: Any) -> Any:
+    """:func:`python_entry` of ``fn`` made (see there)."""
+    py = fn.py_func
+    params = list(inspect.signature(py).parameters)
+    name = f"{py.__name__}__py"
+    args = ", ".join(params)
+    ns: dict[str, Any] = {"__name__": py.__module__, "_kernel": fn}
+    exec(compile(f"def {name}({args}):\n    return _kernel({args})\n",  # noqa: S102
+                 inspect.getfile(py), "exec"), ns)
+    trampoline = ns[name]
+    trampoline.__qualname__ = f"{py.__qualname__}__py"
+    trampoline.__defaults__ = py.__defaults__
+    trampoline.__doc__ = f"The Python entry of :func:`{py.__qualname__}`."
+    if getattr(getattr(fn, "_cache", None), "cache_path", None):   # a cached kernel
+        out = _njit(cache=True, no_cfunc_wrapper=True)(trampoline)
+        _REGISTRY.append(out)
+        flush_if_stale([out], _model_digest())
+    else:
+        out = _njit(no_cfunc_wrapper=True)(trampoline)
+    return out
 
 
 def _key(args: tuple[Any, ...]) -> tuple[Any, ...]:
@@ -82,7 +190,7 @@ def direct(fn: F) -> F:
     """
     if not hasattr(fn, "overloads"):
         return fn
-    return cast(F, _Direct(fn))
+    return cast(F, _Direct(python_entry(fn)))
 
 
 def jit_inline(fn: F) -> F:
@@ -91,9 +199,7 @@ def jit_inline(fn: F) -> F:
     The helper is then typed and lowered inside each caller instead of being compiled, cached
     and linked as a function of its own: fewer compilations on a first run.
     """
-    dispatcher = numba.njit(cache=True, inline="always")(fn)
-    _REGISTRY.append(dispatcher)
-    return cast(F, dispatcher)
+    return kernel(fn, inline=True)
 
 
 def compiled_functions() -> list[Any]:
@@ -144,10 +250,22 @@ def model_sources() -> list[Path]:
     return sorted(p for p in here.glob("*.py") if "jit" in p.read_text(encoding="utf-8"))
 
 
+#: the dispatchers :func:`flush_stale` checked in this process (each model module calls it)
+_CHECKED: set[int] = set()
+
+
+@functools.cache
+def _model_digest() -> str:
+    """:func:`source_digest` of :func:`model_sources`, once per process."""
+    return source_digest(model_sources())
+
+
 def flush_stale(extra: Iterable[Any] = ()) -> list[Any]:
     """:func:`flush_if_stale` over every :func:`jit` function (and ``extra`` dispatchers).
 
     The digest covers every model file with compiled code (:func:`model_sources`), so a change
     to any of the model's equations recompiles everything that may have inlined it.
     """
-    return flush_if_stale(compiled_functions() + list(extra), source_digest(model_sources()))
+    todo = [d for d in compiled_functions() + list(extra) if id(d) not in _CHECKED]
+    _CHECKED.update(id(d) for d in todo)
+    return flush_if_stale(todo, _model_digest())

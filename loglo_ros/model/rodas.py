@@ -44,7 +44,7 @@ from typing import Any
 import numba as nb
 import numpy as np
 
-from .jit import direct
+from .jit import direct, jit, kernel
 
 __all__ = [
     "FAILED",
@@ -105,7 +105,7 @@ ST_T, ST_H, ST_HACC, ST_ERRACC, ST_NFEV, ST_NSTEP, ST_NREJ, ST_NJAC, ST_FIRST = 
 N_STATS = 9
 
 
-@nb.njit(cache=True)
+@jit
 def _lu(a: np.ndarray, piv: np.ndarray) -> bool:
     """LU factorisation with partial pivoting in place (Doolittle); False if singular."""
     n = a.shape[0]
@@ -135,7 +135,7 @@ def _lu(a: np.ndarray, piv: np.ndarray) -> bool:
     return True
 
 
-@nb.njit(cache=True)
+@jit
 def _solve(a: np.ndarray, piv: np.ndarray, b: np.ndarray) -> None:
     """Solve LU x = b in place (``a``, ``piv`` from :func:`_lu`)."""
     n = a.shape[0]
@@ -157,7 +157,7 @@ def _solve(a: np.ndarray, piv: np.ndarray, b: np.ndarray) -> None:
         b[i] = s / a[i, i]
 
 
-@nb.njit(cache=True)
+@jit
 def _rms(e: np.ndarray, y0: np.ndarray, y1: np.ndarray, rtol: float, atol: np.ndarray) -> float:
     n = e.shape[0]
     s = 0.0
@@ -170,7 +170,7 @@ def _rms(e: np.ndarray, y0: np.ndarray, y1: np.ndarray, rtol: float, atol: np.nd
     return math.sqrt(s / n)
 
 
-@nb.njit(inline="always")  # inlined into run: no compiled function of its own
+@functools.partial(kernel, cache=False, inline=True)  # inlined into run: not compiled alone
 def initial_step(fun: Any, t: float, y: np.ndarray, P: Any, S: np.ndarray, rtol: float,
                  atol: np.ndarray, h_max: float, st: np.ndarray) -> float:
     """A first step size for order 4 (Hairer, Norsett & Wanner I, II.4; as scipy's rule)."""
@@ -252,7 +252,7 @@ def dense_time_derivative(fun: Any) -> Any:
     return _forward
 
 
-@nb.njit(cache=True)
+@jit
 def _crossed(direction: float, a: float, b: float) -> bool:
     """Tell whether a guard went from ``a`` to ``b`` across zero in ``direction``.
 
@@ -267,7 +267,7 @@ def _crossed(direction: float, a: float, b: float) -> bool:
     return False
 
 
-@nb.njit  # not cached: see below
+@functools.partial(kernel, cache=False)  # not cached: see its docstring
 def run(fun: Any, gfun: Any, jfun: Any, tfun: Any, y: np.ndarray, P: Any, S: np.ndarray,
         st: np.ndarray,
         t_bound: float, t_stop: float, rtol: float, atol: np.ndarray, max_step: float,
@@ -474,7 +474,7 @@ def run(fun: Any, gfun: Any, jfun: Any, tfun: Any, y: np.ndarray, P: Any, S: np.
             return written, REACHED
 
 
-@nb.njit(cache=True)
+@jit
 def dense_at(tq: float, t0: float, t1: float, y0: np.ndarray, y1: np.ndarray, h2: np.ndarray,
              h3: np.ndarray, out: np.ndarray) -> None:
     """The continuous extension of one step at time ``tq`` (in [t0, t1]) into ``out``."""
@@ -484,7 +484,7 @@ def dense_at(tq: float, t0: float, t1: float, y0: np.ndarray, y1: np.ndarray, h2
         out[i] = th1 * y0[i] + th * (y1[i] + th1 * (h2[i] + th * h3[i]))
 
 
-@nb.njit(cache=True)
+@jit
 def dense_many(tq: np.ndarray, buf_t: np.ndarray, buf_y0: np.ndarray, buf_y1: np.ndarray,
                buf_h2: np.ndarray, buf_h3: np.ndarray, out: np.ndarray) -> None:
     """The dense output at each of the sorted times ``tq`` over consecutive stored steps.

@@ -1,0 +1,74 @@
+"""Dump, or compare bit for bit, every shipped scenario's trajectory columns and events.
+
+A refactor of the compiled code (decorators, which functions are inlined or cached) must not
+move a single bit of any result: this runs :func:`~loglo_ros.model.runner.run_scenario` on
+each scenario in ``data_path("scenarios")`` (the corpus excluded) and writes one ``.npz`` with
+every column and every event field, or compares a new run against such a file with
+``np.array_equal`` (NaN equal to NaN) and prints each difference.
+
+    python benchmarks/scenario_fingerprint.py dump /tmp/before.npz     # on the old code
+    python benchmarks/scenario_fingerprint.py check /tmp/before.npz    # on the new code
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from loglo_ros.model.runner import run_scenario
+from loglo_ros.model.scenario import load_scenario
+from loglo_ros.paths import data_path
+
+
+def fingerprint() -> dict[str, np.ndarray]:
+    """Every column and event field of every shipped scenario, keyed ``scenario/what``."""
+    out: dict[str, np.ndarray] = {}
+    for path in sorted(Path(data_path("scenarios")).glob("*.yaml")):
+        res = run_scenario(load_scenario(path))
+        name = path.stem
+        for col, values in res.columns.items():
+            out[f"{name}/col/{col}"] = np.asarray(values)
+        for i, ev in enumerate(res.events):
+            for key, value in ev.as_dict().items():
+                out[f"{name}/event{i}/{key}"] = np.asarray(str(value) if isinstance(
+                    value, str) else value)
+        out[f"{name}/n_events"] = np.asarray(len(res.events))
+    return out
+
+
+def compare(old: dict[str, np.ndarray], new: dict[str, np.ndarray]) -> list[str]:
+    """The keys that differ (missing, extra, or not bit-equal)."""
+    diffs = [f"missing {k}" for k in sorted(old.keys() - new.keys())]
+    diffs += [f"extra {k}" for k in sorted(new.keys() - old.keys())]
+    for k in sorted(old.keys() & new.keys()):
+        a, b = old[k], new[k]
+        nan_ok = a.dtype.kind in "fc" and b.dtype.kind in "fc"
+        if a.shape != b.shape or not np.array_equal(a, b, equal_nan=nan_ok):
+            diffs.append(f"differs {k}")
+    return diffs
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("mode", choices=("dump", "check"))
+    p.add_argument("file", type=Path)
+    ns = p.parse_args(argv)
+    new = fingerprint()
+    if ns.mode == "dump":
+        np.savez(ns.file, **new)
+        print(f"{len(new)} arrays of {len({k.split('/')[0] for k in new})} scenarios -> {ns.file}")
+        return 0
+    with np.load(ns.file, allow_pickle=False) as z:
+        old = {k: z[k] for k in z.files}
+    diffs = compare(old, new)
+    for d in diffs:
+        print(d)
+    print(f"{len(old)} arrays compared, {len(diffs)} differ")
+    return 1 if diffs else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
