@@ -18,29 +18,18 @@ from . import jacobian, kernels
 from .integrators import Tolerances
 from .jit import direct, entry, flush_stale
 from .modes import Inputs, Phase, Plant, phase_code, segment_from_inputs
-from .rodas import DenseSteps, Rodas, dense_many, run
+from .rodas import DenseSteps, Rodas, bind, dense_many
 from .scenario import Trigger
 
 __all__ = ["SAMPLE_COLUMNS", "CompiledModel", "sample_steps"]
 
 
-@entry
-def _run_hydraulic(y: np.ndarray, P: kernels.ModelParams, S: np.ndarray, st: np.ndarray,
-                   t_bound: float, t_stop: float, rtol: float, atol: np.ndarray,
-                   max_step: float, nonautonomous: bool, gdir: np.ndarray, g_old: np.ndarray,
-                   buf_t: np.ndarray, buf_y0: np.ndarray, buf_y1: np.ndarray,
-                   buf_h2: np.ndarray, buf_h3: np.ndarray) -> tuple[int, int]:
-    """:func:`.rodas.run` on the hydraulic model's kernels (bound at compile time).
-
-    The Jacobian is :func:`.jacobian.hydraulic_jacobian` (forward differences on the parts
-    of the right-hand side, over the states each part reads), the time derivative
-    :func:`.jacobian.hydraulic_time_derivative` (the spool rows only).
-    """
-    out: tuple[int, int] = run(kernels.rhs, kernels.guards, jacobian.hydraulic_jacobian,
-                               jacobian.hydraulic_time_derivative, y, P, S, st, t_bound, t_stop,
-                               rtol, atol, max_step, nonautonomous, gdir, g_old, buf_t, buf_y0,
-                               buf_y1, buf_h2, buf_h3)
-    return out
+#: :func:`.rodas.run` on the hydraulic model's kernels, bound at compile time (one compiled
+#: function, cached on disk): the Jacobian is :func:`.jacobian.hydraulic_jacobian` (forward
+#: differences on the parts of the right-hand side, over the states each part reads), the
+#: time derivative :func:`.jacobian.hydraulic_time_derivative` (the spool rows only)
+_run_hydraulic = bind(kernels.rhs, kernels.guards, jacobian.hydraulic_jacobian,
+                      jacobian.hydraulic_time_derivative, name="hydraulic")
 
 
 #: the columns :func:`sample_steps` writes, in order: the state, the outputs, the commands

@@ -35,7 +35,7 @@ from .hydraulics import (
     supply_pressure,
     valve_areas,
 )
-from .jit import flush_stale, jit_inline
+from .jit import flush_stale, jit, jit_inline
 from .rodas import UROUND
 
 __all__ = ["JACOBIAN_COST", "hydraulic_jacobian", "hydraulic_time_derivative", "mechanics"]
@@ -65,7 +65,7 @@ def mechanics(y: np.ndarray, P: kn.ModelParams, phase: int) -> tuple[float, floa
                                    y[kn.V4], y[kn.V5], tau4, tau5)
 
 
-@jit_inline
+@jit
 def hydraulic_jacobian(t: float, y: np.ndarray, P: kn.ModelParams, S: np.ndarray,
                        f0: np.ndarray, delt: np.ndarray, J: np.ndarray) -> int:
     """``J`` (12, 12) = df/dy of :func:`.kernels.rhs` at ``(t, y)`` by forward differences.
@@ -145,7 +145,7 @@ def hydraulic_jacobian(t: float, y: np.ndarray, P: kn.ModelParams, S: np.ndarray
     return JACOBIAN_COST
 
 
-@jit_inline
+@jit
 def hydraulic_time_derivative(t: float, y: np.ndarray, P: kn.ModelParams, S: np.ndarray,
                               f0: np.ndarray, fd: np.ndarray, ft: np.ndarray) -> int:
     """``ft`` (12) = df/dt of :func:`.kernels.rhs` at ``(t, y)``: RODAS's forward difference.

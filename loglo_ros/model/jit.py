@@ -88,13 +88,13 @@ def jit(fn: F) -> F:
     return kernel(fn)
 
 
-def entry(fn: F) -> F:
-    """``numba.njit(cache=True)`` for a function called from Python only, registered.
+def entry(fn: F, *, cache: bool = True) -> F:
+    """``numba.njit(cache=cache)`` for a function called from Python only (cached: registered).
 
     It keeps numba's CPython wrapper (the Python call) but not the C-ABI one (unused).
     """
-    dispatcher = _njit(cache=True, no_cfunc_wrapper=True)(fn)
-    if hasattr(dispatcher, "overloads"):
+    dispatcher = _njit(cache=cache, no_cfunc_wrapper=True)(fn)
+    if cache and hasattr(dispatcher, "overloads"):
         _REGISTRY.append(dispatcher)
     return cast(F, dispatcher)
 
@@ -137,12 +137,10 @@ def _make_entry(fn: Any) -> Any:
     trampoline.__qualname__ = f"{py.__qualname__}__py"
     trampoline.__defaults__ = py.__defaults__
     trampoline.__doc__ = f"The Python entry of :func:`{py.__qualname__}`."
-    if getattr(getattr(fn, "_cache", None), "cache_path", None):   # a cached kernel
-        out = _njit(cache=True, no_cfunc_wrapper=True)(trampoline)
-        _REGISTRY.append(out)
+    cached = bool(getattr(getattr(fn, "_cache", None), "cache_path", None))
+    out = entry(trampoline, cache=cached)
+    if cached:
         flush_if_stale([out], _model_digest())
-    else:
-        out = _njit(no_cfunc_wrapper=True)(trampoline)
     return out
 
 

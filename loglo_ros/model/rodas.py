@@ -39,12 +39,13 @@ from __future__ import annotations
 
 import functools
 import math
+import types
 from typing import Any
 
 import numba as nb
 import numpy as np
 
-from .jit import direct, jit, kernel
+from .jit import direct, entry, jit, kernel
 
 __all__ = [
     "FAILED",
@@ -59,6 +60,7 @@ __all__ = [
     "DenseSteps",
     "Rodas",
     "dense_many",
+    "bind",
     "initial_step",
     "run",
 ]
@@ -267,7 +269,6 @@ def _crossed(direction: float, a: float, b: float) -> bool:
     return False
 
 
-@functools.partial(kernel, cache=False)  # not cached: see its docstring
 def run(fun: Any, gfun: Any, jfun: Any, tfun: Any, y: np.ndarray, P: Any, S: np.ndarray,
         st: np.ndarray,
         t_bound: float, t_stop: float, rtol: float, atol: np.ndarray, max_step: float,
@@ -291,10 +292,60 @@ def run(fun: Any, gfun: Any, jfun: Any, tfun: Any, y: np.ndarray, P: Any, S: np.
     ``(steps written, status)``; on GUARD the last row is the step with the crossing and
     ``y``/``st[ST_T]`` are at its end.
 
-    Not cached on disk by itself: numba compiles it once per set of functions passed in, and
-    its disk cache would check only this file, not the files that define ``fun`` and ``gfun``
-    (a changed right-hand side would run its old compiled code). A caller that binds the
-    functions in a cached wrapper (:mod:`.engine`) guards that wrapper's cache instead.
+    From Python: the loop of :func:`bind` for these four functions (compiled once per set
+    of functions in a process, not cached on disk).
+    """
+    out: tuple[int, int] = bind(fun, gfun, jfun, tfun)(
+        y, P, S, st, t_bound, t_stop, rtol, atol, max_step, nonautonomous, gdir, g_old, buf_t,
+        buf_y0, buf_y1, buf_h2, buf_h3)
+    return out
+
+
+def _unbound(*args: Any) -> Any:
+    """What :func:`_steps` calls unless :func:`bind` bound its functions: an error."""
+    raise TypeError("rodas._steps runs only as bound by rodas.bind")
+
+
+_fun: Any = _unbound
+_gfun: Any = _unbound
+_jfun: Any = _unbound
+_tfun: Any = _unbound
+
+_BOUND: dict[tuple[int, int, int, int], Any] = {}
+
+
+def bind(fun: Any, gfun: Any, jfun: Any, tfun: Any, *, name: str | None = None) -> Any:
+    """The RODAS loop (:func:`run`'s arguments after ``tfun``) with the four functions bound.
+
+    One function compiled by numba with ``fun``, ``gfun``, ``jfun`` and ``tfun`` as its
+    globals: numba then compiles the loop and its callees as one function called from Python
+    (no generic loop over first-class functions linked into a wrapper, one level fewer on a
+    first run). ``name``: a disk-cached entry point ``rodas.run_<name>`` (cached code is
+    checked against the model's sources by :func:`.jit.flush_stale`: call it after binding);
+    None: not cached on disk, remembered per set of functions in the process.
+    """
+    key = (id(fun), id(gfun), id(jfun), id(tfun))
+    if name is None and key in _BOUND:
+        return _BOUND[key]
+    g = dict(_steps.__globals__)
+    g.update(_fun=fun, _gfun=gfun, _jfun=jfun, _tfun=tfun)
+    qual = f"run_{name or 'bound'}"
+    f = types.FunctionType(_steps.__code__, g, qual, _steps.__defaults__)
+    f.__qualname__ = qual
+    f.__doc__ = _steps.__doc__
+    out = entry(f, cache=name is not None)
+    if name is None:
+        _BOUND[key] = out
+    return out
+
+
+def _steps(y: np.ndarray, P: Any, S: np.ndarray, st: np.ndarray, t_bound: float,
+           t_stop: float, rtol: float, atol: np.ndarray, max_step: float, nonautonomous: bool,
+           gdir: np.ndarray, g_old: np.ndarray, buf_t: np.ndarray, buf_y0: np.ndarray,
+           buf_y1: np.ndarray, buf_h2: np.ndarray, buf_h3: np.ndarray) -> tuple[int, int]:
+    """:func:`run`'s loop over the globals ``_fun``, ``_gfun``, ``_jfun``, ``_tfun``.
+
+    Never called as such: :func:`bind` compiles a copy with the four bound.
     """
     n = y.shape[0]
     ng = gdir.shape[0]
@@ -318,7 +369,7 @@ def run(fun: Any, gfun: Any, jfun: Any, tfun: Any, y: np.ndarray, P: Any, S: np.
     t = st[ST_T]
     h = st[ST_H]
     if h <= 0.0:   # launched without a first step: choose one of at most -h
-        h = initial_step(fun, t, y, P, S, rtol, atol, -h, st)
+        h = initial_step(_fun, t, y, P, S, rtol, atol, -h, st)
     written = 0
     while True:
         if written >= cap:
@@ -326,17 +377,17 @@ def run(fun: Any, gfun: Any, jfun: Any, tfun: Any, y: np.ndarray, P: Any, S: np.
             st[ST_H] = h
             return written, FULL
         # -- Jacobian and time derivative at (t, y) ------------------------------------------
-        fun(t, y, P, S, f0)
+        _fun(t, y, P, S, f0)
         for j in range(n):
             ysafe = y[j]
             # relative increments on the scale where atol takes over from rtol (a pressure of
             # 1e7 Pa moves by ~0.15 Pa): rodas.f's sqrt(uround max(1e-5, |y|)) is made for
             # states of order one and drowns the difference in rounding at 1e7
             dl[j] = (ysafe + SQRT_UROUND * max(abs(ysafe), atol[j] / rtol)) - ysafe
-        st[ST_NFEV] += jfun(t, y, P, S, f0, dl, J) + 1
+        st[ST_NFEV] += _jfun(t, y, P, S, f0, dl, J) + 1
         st[ST_NJAC] += 1
         if nonautonomous:
-            st[ST_NFEV] += tfun(t, y, P, S, f0, fd, ft)
+            st[ST_NFEV] += _tfun(t, y, P, S, f0, fd, ft)
         else:
             for i in range(n):
                 ft[i] = 0.0
@@ -372,31 +423,31 @@ def run(fun: Any, gfun: Any, jfun: Any, tfun: Any, y: np.ndarray, P: Any, S: np.
                 _solve(E, piv, k1)
                 for i in range(n):
                     yt[i] = y[i] + A21 * k1[i]
-                fun(t + C2 * h, yt, P, S, fd)
+                _fun(t + C2 * h, yt, P, S, fd)
                 for i in range(n):
                     k2[i] = fd[i] + hc21 * k1[i] + hd2 * ft[i]
                 _solve(E, piv, k2)
                 for i in range(n):
                     yt[i] = y[i] + A31 * k1[i] + A32 * k2[i]
-                fun(t + C3 * h, yt, P, S, fd)
+                _fun(t + C3 * h, yt, P, S, fd)
                 for i in range(n):
                     k3[i] = fd[i] + hc31 * k1[i] + hc32 * k2[i] + hd3 * ft[i]
                 _solve(E, piv, k3)
                 for i in range(n):
                     yt[i] = y[i] + A41 * k1[i] + A42 * k2[i] + A43 * k3[i]
-                fun(t + C4 * h, yt, P, S, fd)
+                _fun(t + C4 * h, yt, P, S, fd)
                 for i in range(n):
                     k4[i] = fd[i] + hc41 * k1[i] + hc42 * k2[i] + hc43 * k3[i] + hd4 * ft[i]
                 _solve(E, piv, k4)
                 for i in range(n):
                     yt[i] = y[i] + A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]
-                fun(t + h, yt, P, S, fd)
+                _fun(t + h, yt, P, S, fd)
                 for i in range(n):
                     k5[i] = fd[i] + hc51 * k1[i] + hc52 * k2[i] + hc53 * k3[i] + hc54 * k4[i]
                 _solve(E, piv, k5)
                 for i in range(n):
                     yt[i] += k5[i]
-                fun(t + h, yt, P, S, fd)
+                _fun(t + h, yt, P, S, fd)
                 for i in range(n):
                     k6[i] = (fd[i] + hc61 * k1[i] + hc62 * k2[i] + hc63 * k3[i]
                              + hc64 * k4[i] + hc65 * k5[i])
@@ -459,7 +510,7 @@ def run(fun: Any, gfun: Any, jfun: Any, tfun: Any, y: np.ndarray, P: Any, S: np.
         st[ST_H] = h
         # -- guards ---------------------------------------------------------------------------
         if ng > 0:
-            gfun(t, y, P, S, g_new)
+            _gfun(t, y, P, S, g_new)
             hit = False
             for i in range(ng):
                 if _crossed(gdir[i], g_old[i], g_new[i]):
