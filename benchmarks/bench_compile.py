@@ -111,6 +111,19 @@ def _warm_child() -> dict[str, Any]:
             t_load[1] += 1
 
     caching.Cache.load_overload = timed_load  # type: ignore[method-assign]
+    model_cache = getattr(jit, "_ModelCache", None)   # the model's own cache class, if any
+    if model_cache is not None:
+        orig_model_load = model_cache.load_overload
+
+        def timed_model_load(self: Any, sig: Any, target_context: Any) -> Any:
+            a = time.perf_counter()
+            try:
+                return orig_model_load(self, sig, target_context)
+            finally:
+                t_load[0] += time.perf_counter() - a
+                t_load[1] += 1
+
+        model_cache.load_overload = timed_model_load
     t_digest = [0.0, 0]
     orig_flush = jit.flush_if_stale
 

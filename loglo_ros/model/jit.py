@@ -37,7 +37,9 @@ from typing import Any, TypeVar, cast
 
 import numba
 import numpy as np
+from numba.core.caching import FunctionCache
 from numba.core.registry import CPUDispatcher
+from numba.core.runtime import nrt
 
 __all__ = ["compiled_functions", "direct", "entry", "flush_if_stale", "flush_stale", "jit",
            "jit_inline", "kernel", "model_sources", "python_entry", "source_digest"]
@@ -56,6 +58,31 @@ class _Kernel(CPUDispatcher):
 
     def __call__(self, *args: Any, **kws: Any) -> Any:
         return python_entry(self)(*args, **kws)
+
+
+class _ModelCache(FunctionCache):
+    """numba's disk cache of a model function, loaded without refreshing numba's registries.
+
+    numba's ``load_overload`` first refreshes the target context: it imports and installs
+    every typing and lowering registry numba has (~0.13 s of CPU on the first load in a
+    process, half of a warm start), which loading machine code does not use; the code needs
+    numba's runtime (NRT) only, initialised here. A compilation still refreshes the context
+    (numba's compiler does so itself), so a cache miss compiles as before.
+    """
+
+    def load_overload(self, sig: Any, target_context: Any) -> Any:
+        nrt.rtsys.initialize(target_context)
+        this: Any = self   # numba's caching module is untyped
+        with this._guard_against_spurious_io_errors():
+            return this._load_overload(sig, target_context)
+
+
+def _cached(dispatcher: Any) -> Any:
+    """``dispatcher`` with its disk cache (:class:`_ModelCache`), registered."""
+    make: Any = _ModelCache
+    dispatcher._cache = make(dispatcher.py_func)
+    _REGISTRY.append(dispatcher)
+    return dispatcher
 
 
 #: numba's decorator and configuration, untyped where its stubs lack the options used here
@@ -77,10 +104,7 @@ def kernel(fn: F, *, cache: bool = True, inline: bool = False) -> F:
     opts: dict[str, Any] = {"nopython": True, "inline": "always" if inline else "never",
                             **_NO_WRAPPERS}
     dispatcher = _Kernel(py_func=fn, locals={}, targetoptions=opts)
-    if cache:
-        dispatcher.enable_caching()
-        _REGISTRY.append(dispatcher)
-    return cast(F, dispatcher)
+    return cast(F, _cached(dispatcher) if cache else dispatcher)
 
 
 def jit(fn: F) -> F:
@@ -93,9 +117,9 @@ def entry(fn: F, *, cache: bool = True) -> F:
 
     It keeps numba's CPython wrapper (the Python call) but not the C-ABI one (unused).
     """
-    dispatcher = _njit(cache=cache, no_cfunc_wrapper=True)(fn)
+    dispatcher = _njit(no_cfunc_wrapper=True)(fn)
     if cache and hasattr(dispatcher, "overloads"):
-        _REGISTRY.append(dispatcher)
+        _cached(dispatcher)
     return cast(F, dispatcher)
 
 
