@@ -87,6 +87,7 @@ class SimNode(ros.Node):
         if v.scenario:
             machine_file = machine_file or self._apply_scenario(v.scenario)
         path = Path(machine_file) if machine_file else default_machine_file()
+        t_machine = time.perf_counter()   # the model's start-up: machine file to first advance
         self.machine: Machine = load_machine(path)
         s = self.start
         self.get_logger().info(
@@ -119,7 +120,9 @@ class SimNode(ros.Node):
             # compile the model (or load it from numba's disk cache) now, not in the first tick
             w0 = time.perf_counter()
             self._sim.copy().advance_to(0.05)
-            self.get_logger().info(f"compiled model ready in {time.perf_counter() - w0:.2f} s")
+            t_ready = time.perf_counter()
+            self.get_logger().info(f"compiled model ready in {t_ready - w0:.2f} s "
+                                   f"({t_ready - t_machine:.2f} s from the machine file)")
 
         def pub(msg_type: Any, topic: str) -> Any:
             return self.create_publisher(msg_type, topic, tp.qos_for(ros, topic))
