@@ -218,3 +218,19 @@ def test_a_right_hand_side_that_turns_nan_fails_cleanly() -> None:
     assert status == FAILED
     assert 0.9 < s.t <= 1.0 + 1e-9
     assert np.all(np.isfinite(s.buf_y1[:n]))
+
+
+def test_the_loop_is_bound_once_per_set_of_functions_from_one_definition() -> None:
+    """rodas.run binds the loop to its four functions once per set (remembered), and the
+    hydraulic model's cached entry point is the same loop's code with its kernels bound."""
+    from loglo_ros.model import compiled, rodas
+
+    a = Rodas(_vdp, _no_guards, 2, rtol=1e-6, atol=np.full(2, 1e-8), max_step=1.0)
+    loop = rodas.bind(_vdp, _no_guards, a.jac, a.tder)
+    assert rodas.bind(_vdp, _no_guards, a.jac, a.tder) is loop
+    assert rodas.bind(_robertson, _no_guards, a.jac, a.tder) is not loop
+    hydraulic = getattr(compiled._run_hydraulic, "py_func", compiled._run_hydraulic)
+    assert getattr(loop, "py_func", loop).__code__ is rodas._steps.__code__
+    assert hydraulic.__code__ is rodas._steps.__code__
+    assert hydraulic.__globals__["_fun"] is compiled.kernels.rhs
+    assert hydraulic.__globals__["_gfun"] is compiled.kernels.guards

@@ -91,3 +91,29 @@ def test_the_hybrid_system_parts_live_in_their_modules():
     # the old paths keep working
     assert hybrid.Simulator is simulator.Simulator and monitor.assess is assessment.assess
     assert monitor.ModelPlant is plant.ModelPlant
+
+
+def test_a_kernel_called_from_python_runs_through_one_compiled_entry():
+    """A model kernel has no Python wrapper of its own (jit.py): a call from Python goes to
+    its one entry, and gives what the plain Python function gives (a clamped command
+    polynomial, bit for bit)."""
+    import numpy as np
+
+    from loglo_ros.model import kernels as kn
+    from loglo_ros.model.jit import direct, python_entry
+
+    entry = python_entry(kn.command)
+    assert python_entry(kn.command) is entry
+    S = kn.pack_segment(kn.STABLE, 0.0, (0.2, 1.5, -0.3, 0.0, 0.0, 0.0),
+                        (-0.9, -0.4, 0.0, 0.05, 0.0, 0.0), ())
+    plain = getattr(kn.command, "py_func", kn.command)
+    fast = direct(kn.command)
+    seen = set()
+    for t in np.linspace(-1.0, 3.0, 41):
+        for o in (kn.S_BOOM, kn.S_STICK):
+            want = plain(S, o, float(t))
+            assert kn.command(S, o, float(t)) == want
+            assert entry(S, o, float(t)) == want
+            assert fast(S, o, float(t)) == want
+            seen.add(want if abs(want) == 1.0 else 0.0)
+    assert seen == {-1.0, 0.0, 1.0}   # clamped at both ends and inside
