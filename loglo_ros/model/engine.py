@@ -20,9 +20,10 @@ __all__ = ["CompiledModel", "flush_if_stale", "source_digest", "warm_up"]
 def warm_up() -> float:
     """Compile (or load from numba's disk cache) everything the compiled path runs; seconds.
 
-    A first run in a new environment compiles for about 15 s; later processes load the cache
-    in about a second. Call it before timing-sensitive work (tests that start nodes as
-    subprocesses, a benchmark) so that none of them pays the compilation inside its timeout.
+    A first run in a new environment compiles for about 11 s of CPU (one core; the table:
+    ``benchmarks/bench_compile.py``); a later process loads the cache in about 0.15 s. Call it
+    before timing-sensitive work (tests that start nodes as subprocesses, a benchmark) so that
+    none of them pays the compilation inside its timeout.
     """
     t0 = time.perf_counter()
     machine = load_machine(data_path("msg_config", "machines", "cat215b.yaml"))
