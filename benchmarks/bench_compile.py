@@ -92,6 +92,18 @@ def _compile_table(buffer: list[Any]) -> list[dict[str, Any]]:
     return sorted(out, key=lambda r: -r["excl"])
 
 
+def _timed(fn: Any, acc: list[Any]) -> Any:
+    """``fn`` that adds its seconds to ``acc[0]`` and its calls to ``acc[1]``."""
+    def timed(*args: Any) -> Any:
+        a = time.perf_counter()
+        try:
+            return fn(*args)
+        finally:
+            acc[0] += time.perf_counter() - a
+            acc[1] += 1
+    return timed
+
+
 def _warm_child() -> dict[str, Any]:
     """In a process with the cache warm: the imports, then warm_up's parts."""
     w0 = time.perf_counter()
@@ -100,52 +112,13 @@ def _warm_child() -> dict[str, Any]:
     from loglo_ros.model import jit
 
     t_load = [0.0, 0]
-    orig_load = caching.Cache.load_overload
-
-    def timed_load(self: Any, sig: Any, target_context: Any) -> Any:
-        a = time.perf_counter()
-        try:
-            return orig_load(self, sig, target_context)
-        finally:
-            t_load[0] += time.perf_counter() - a
-            t_load[1] += 1
-
-    caching.Cache.load_overload = timed_load  # type: ignore[method-assign]
+    caching.Cache.load_overload = _timed(caching.Cache.load_overload, t_load)
     model_cache = getattr(jit, "_ModelCache", None)   # the model's own cache class, if any
     if model_cache is not None:
-        orig_model_load = model_cache.load_overload
-
-        def timed_model_load(self: Any, sig: Any, target_context: Any) -> Any:
-            a = time.perf_counter()
-            try:
-                return orig_model_load(self, sig, target_context)
-            finally:
-                t_load[0] += time.perf_counter() - a
-                t_load[1] += 1
-
-        model_cache.load_overload = timed_model_load
+        model_cache.load_overload = _timed(model_cache.load_overload, t_load)
     t_digest = [0.0, 0]
-    orig_flush = jit.flush_if_stale
-
-    def timed_flush(dispatchers: Any, digest: str) -> Any:
-        a = time.perf_counter()
-        try:
-            return orig_flush(dispatchers, digest)
-        finally:
-            t_digest[0] += time.perf_counter() - a
-            t_digest[1] += 1
-
-    orig_digest = jit.source_digest
-
-    def timed_digest(paths: Any) -> str:
-        a = time.perf_counter()
-        try:
-            return orig_digest(paths)
-        finally:
-            t_digest[0] += time.perf_counter() - a
-
-    jit.flush_if_stale = timed_flush  # type: ignore[assignment]
-    jit.source_digest = timed_digest  # type: ignore[assignment]
+    jit.flush_if_stale = _timed(jit.flush_if_stale, t_digest)  # type: ignore[assignment]
+    jit.source_digest = _timed(jit.source_digest, t_digest)  # type: ignore[assignment]
     from loglo_ros.model import engine
     from loglo_ros.model.params import load_machine
     from loglo_ros.model.simulator import Simulator
