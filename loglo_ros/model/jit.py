@@ -2,7 +2,8 @@
 
 Every equation of the model is a plain Python function over typed parameter records
 (``NamedTuple`` s of floats, built at load time from the frozen parameter dataclasses) and
-scalars, decorated with :func:`jit`: ``numba.njit(cache=True)``, no fastmath, no parallel.
+scalars, decorated with :func:`jit`: numba's ``njit`` with its disk cache, no fastmath, no
+parallel.
 The Python path and the compiled path run the same functions; ``NUMBA_DISABLE_JIT=1`` runs
 them as plain Python (for debugging and coverage).
 
@@ -13,9 +14,10 @@ and numba links, re-optimises and re-emits them with the function's code in ever
 that calls it: most of a first run's compile time went there. A :func:`jit` function is
 therefore compiled without wrappers, for calls from compiled code only; a call from Python
 goes to its *Python entry* (:func:`python_entry`), a cached one-line function that calls it
-from compiled code (the kernel's code is linked into it, so the same machine code runs).
+from compiled code (the kernel's code is linked into it: the same operations, bit for bit).
 Functions called from Python only (the compiled integrator's entry points) use
-:func:`entry`.
+:func:`entry`. The model's caches load without numba's registry refresh
+(:class:`_ModelCache`): a warm start in a new process takes ~0.12 s instead of ~0.23 s.
 
 numba checks a cached function against the file that defines it only. The model's compiled
 functions call each other across files (the simulator's right-hand side calls the hydraulics,
