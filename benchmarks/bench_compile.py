@@ -140,14 +140,15 @@ def _warm_child() -> dict[str, Any]:
     sim.advance_to(0.05)
     d = time.perf_counter()
     ld = t_load[0]
-    del engine
+    engine.node_entries(machine)
+    e = time.perf_counter()
     return {"imports": imports, "load_at_import": t_import_load,
             "n_load_at_import": n_import_load, "digest": digest_import,
             "machine": b - a - (lb - la), "load_machine": lb - la,
             "simulator": c - b - (lc - lb), "load_simulator": lc - lb,
             "advance": d - c - (ld - lc), "load_in_run": ld - lc,
-            "n_load": t_load[1] - n_import_load,
-            "warm_up": d - a + t_import_load + digest_import, "total": d - w0}
+            "nodes": e - d, "n_load": t_load[1] - n_import_load,
+            "warm_up": e - a + t_import_load + digest_import, "total": e - w0}
 
 
 def _child(mode: str, env: dict[str, str]) -> dict[str, Any]:
@@ -203,6 +204,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  cache loads in load_machine         {best['load_machine']:6.3f} s")
     print(f"  cache loads in Simulator()          {best['load_simulator']:6.3f} s")
     print(f"  cache loads in the first advance    {best['load_in_run']:6.3f} s")
+    print(f"  engine.node_entries (with loads)    {best['nodes']:6.3f} s")
     print(f"  overloads loaded after the imports  {best['n_load']:6d}")
     print(f"  warm_up() (incl. import-time loads) {best['warm_up']:6.3f} s "
           f"(all runs: {runs})")

@@ -9,12 +9,16 @@ from __future__ import annotations
 import time
 
 from ..paths import data_path
+from .assessment import assess
 from .compiled import CompiledModel
 from .jit import flush_if_stale, source_digest
-from .params import load_machine
+from .modes import Phase
+from .params import Machine, load_machine
+from .planar import five_link_model
+from .plant import make_plant
 from .simulator import Simulator
 
-__all__ = ["CompiledModel", "flush_if_stale", "source_digest", "warm_up"]
+__all__ = ["CompiledModel", "flush_if_stale", "node_entries", "source_digest", "warm_up"]
 
 
 def warm_up() -> float:
@@ -30,4 +34,20 @@ def warm_up() -> float:
     sim = Simulator(machine, boom_angle=0.5, stick_angle=-1.5, payload_mass=1000.0)
     sim.set_command(boom=0.8, stick=-0.8)
     sim.advance_to(0.05)
+    node_entries(machine)
     return time.perf_counter() - t0
+
+
+def node_entries(machine: Machine) -> None:
+    """Load (or compile) what the nodes call from Python besides the simulator's steps.
+
+    The monitor's assessment and edge geometry, an impact's chain terms: so that no node
+    compiles one of them at its start or at a first impact (a kernel called from Python runs
+    through its compiled entry, :func:`.jit.python_entry`).
+    """
+    plant = make_plant(machine, 0.0)
+    assess(machine, 0.5, -1.5, 0.0, 0.0, 0.0, 0.0, payload_mass=1000.0, plant=plant)
+    plant.edges_ground(0.01)
+    plant.tipping_angle(Phase.TIP_FRONT, 0.5, -1.5, 1000.0)
+    five_link_model(machine, "front", 1000.0).terms((0.0, 0.0, 0.0, 0.5, -1.5),
+                                                    (0.0, 0.0, 0.0, 0.0, 0.0), (0.0, 0.0))
