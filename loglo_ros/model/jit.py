@@ -73,10 +73,18 @@ class _ModelCache(FunctionCache):
     """
 
     def load_overload(self, sig: Any, target_context: Any) -> Any:
-        nrt.rtsys.initialize(target_context)
         this: Any = self   # numba's caching module is untyped
-        with this._guard_against_spurious_io_errors():
-            return this._load_overload(sig, target_context)
+        try:
+            # numba's private pieces (checked against numba 0.59 and 0.68.1); where a numba
+            # lacks them, its own load_overload (with the registry refresh) does the same job
+            guard = this._guard_against_spurious_io_errors
+            load = this._load_overload
+            init = nrt.rtsys.initialize
+        except AttributeError:
+            return super().load_overload(sig, target_context)
+        init(target_context)
+        with guard():
+            return load(sig, target_context)
 
 
 def _cached(dispatcher: Any) -> Any:
