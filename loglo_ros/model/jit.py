@@ -81,7 +81,8 @@ class _ModelCache(FunctionCache):
             load = this._load_overload
             init = nrt.rtsys.initialize
         except AttributeError:
-            return super().load_overload(sig, target_context)
+            base: Any = super()
+            return base.load_overload(sig, target_context)
         init(target_context)
         with guard():
             return load(sig, target_context)
