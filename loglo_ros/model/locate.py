@@ -31,7 +31,7 @@ import numba as nb
 import numpy as np
 
 from . import kernels
-from .jit import jit
+from .jit import entry, jit
 from .rodas import dense_at
 
 __all__ = ["CONVERGED", "CONVERR", "NAN_VALUE", "PROBES", "SIGNERR", "brent_root",
@@ -144,7 +144,7 @@ def guard_on_step(tq: float, args: Any) -> float:
     return float(g[i])
 
 
-@jit
+@entry
 def locate_step(t_old: float, t_new: float, y0: np.ndarray, y1: np.ndarray, h2: np.ndarray,
                 h3: np.ndarray, P: kernels.ModelParams, S: np.ndarray, gdir: np.ndarray,
                 past: np.ndarray, xtol: float, rtol: float, dt0: float, g_new: np.ndarray,
