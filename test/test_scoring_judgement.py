@@ -1,8 +1,9 @@
 """Issue 11's judgement over the shipped corpus, scored offline.
 
 The whole corpus (96 scenarios, 2.6 h of operation: about half an hour of CPU) runs with
-``--run-soak``; the default run scores the seeded subset that ``test_scoring_live.py`` also
-runs through the live nodes.
+``--run-soak``; the default run scores offline the seeded subset that ``test_scoring_live.py``
+runs through the live nodes with ``--run-soak`` (its default run scores the recordings of the
+paper cases and the stable run instead).
 """
 
 import json
