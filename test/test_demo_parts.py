@@ -1,11 +1,17 @@
 """The demo's pure parts: parameter text, the run plan, the MCAP writer."""
 
 import math
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
+import loglo_ros
 from loglo_ros import ros
 from loglo_ros.demo import Record, plan, ros_param, write_mcap
+from loglo_ros.demo.launcher import PACKAGE_ROOT, child_command, child_env
 from loglo_ros.errors import ConfigError
 
 
@@ -84,3 +90,22 @@ def test_mcap_round_trip_decodes_with_mcap_ros2_and_rosbags(tmp_path):
     assert got[0][2].data is True and got[0][3].data is True
     assert list(got[1][2].position) == [0.0, 0.5, -1.0] and got[1][3].header.stamp.sec == 7
     assert got[2][3].status[0].level == 1 and got[2][2].status[0].hardware_id == "hw"
+
+
+@pytest.mark.skipif(sys.version_info < (3, 11), reason="python -P needs Python 3.11")
+def test_a_node_process_runs_this_loglo_ros_not_a_checkout_in_its_working_directory(tmp_path):
+    # a decoy package where a source checkout would be: `python -m` would import it first
+    decoy = tmp_path / "loglo_ros"
+    decoy.mkdir()
+    (decoy / "__init__.py").write_text("raise SystemExit('imported the decoy')\n")
+    probe = "import loglo_ros, sys; sys.stdout.write(loglo_ros.__file__)"
+    cmd = [*child_command("runpy")[:-2], "-c", probe]   # its interpreter and flags, a probe
+    out = subprocess.run(cmd, cwd=tmp_path, env=child_env({"PATH": os.environ["PATH"]}),
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert Path(out.stdout).resolve() == Path(loglo_ros.__file__).resolve()
+    assert Path(PACKAGE_ROOT) == Path(loglo_ros.__file__).resolve().parents[1]
+    # and plain `python -m` from there would have taken the decoy (what this guards against)
+    bad = subprocess.run([sys.executable, "-m", "loglo_ros"], cwd=tmp_path,
+                         capture_output=True, text=True, timeout=60)
+    assert "imported the decoy" in bad.stderr

@@ -3,6 +3,13 @@
 Each node runs as ``python -m loglo_ros.nodes.<node>`` on a given ``ROS_DOMAIN_ID``, with
 its output in ``<log_dir>/<node>.log``; :func:`stop_all` ends them (SIGINT, then SIGTERM,
 then SIGKILL, each with a deadline).
+
+A child runs the same ``loglo_ros`` as this process (:func:`child_command`): ``python -m``
+would put the working directory first on ``sys.path``, so a demo started from a source
+checkout with the package installed (the README's quick start) ran its nodes from the
+checkout and the demo itself from the installed copy; each copy has its own numba cache, so
+the demo's warm-up warmed the wrong one and every node compiled the model again at its
+start (15 s of CPU on two cores while the scenario ran: stale inputs in the first demo).
 """
 
 from __future__ import annotations
@@ -19,6 +26,9 @@ from pathlib import Path
 from typing import Any
 
 from .. import ros
+
+#: the directory that holds the ``loglo_ros`` package this process runs
+PACKAGE_ROOT = str(Path(__file__).resolve().parents[2])
 
 
 def ros_param(value: Any) -> str:
@@ -84,6 +94,25 @@ class NodeProcess:
         return self.log_path.read_text(errors="replace")
 
 
+def child_command(module: str) -> list[str]:
+    """``python -m module`` that does not put the working directory on ``sys.path``.
+
+    ``-P`` (Python >= 3.11); with :func:`child_env` the child imports this process's
+    ``loglo_ros`` (see the module docstring). Python 3.10 has no ``-P``: there a checkout
+    in the working directory still comes first.
+    """
+    safe = ["-P"] if sys.version_info >= (3, 11) else []
+    return [sys.executable, *safe, "-m", module]
+
+
+def child_env(base: Mapping[str, str]) -> dict[str, str]:
+    """``base`` with :data:`PACKAGE_ROOT` first on ``PYTHONPATH``."""
+    env = dict(base)
+    rest = [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p and p != PACKAGE_ROOT]
+    env["PYTHONPATH"] = os.pathsep.join([PACKAGE_ROOT, *rest])
+    return env
+
+
 def launch_node(executable: str, *, params: Mapping[str, Any] | None = None,
                 namespace: str = "", remaps: Sequence[tuple[str, str]] = (),
                 domain_id: int, log_dir: Path | None = None, log_name: str | None = None,
@@ -94,14 +123,14 @@ def launch_node(executable: str, *, params: Mapping[str, Any] | None = None,
     ``-r __ns:=/<namespace>``. The output goes to ``log_dir/<log_name>.log`` (or is
     discarded without a ``log_dir``).
     """
-    cmd = [sys.executable, "-m", f"loglo_ros.nodes.{executable}", "--ros-args"]
+    cmd = [*child_command(f"loglo_ros.nodes.{executable}"), "--ros-args"]
     if namespace:
         cmd += ["-r", f"__ns:=/{namespace.strip('/')}"]
     for src, dst in remaps:
         cmd += ["-r", f"{src}:={dst}"]
     for k, v in (params or {}).items():
         cmd += ["-p", f"{k}:={ros_param(v)}"]
-    env = dict(os.environ)
+    env = child_env(os.environ)
     env["ROS_DOMAIN_ID"] = str(int(domain_id))
     env["PYTHONUNBUFFERED"] = "1"
     env.update(extra_env or {})
