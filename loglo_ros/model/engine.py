@@ -16,6 +16,7 @@ from .modes import Phase
 from .params import Machine, load_machine
 from .planar import five_link_model
 from .plant import make_plant
+from .predict import Predictor, snapshot
 from .simulator import Simulator
 
 __all__ = ["CompiledModel", "flush_if_stale", "node_entries", "source_digest", "warm_up"]
@@ -34,6 +35,9 @@ def warm_up() -> float:
     sim = Simulator(machine, boom_angle=0.5, stick_angle=-1.5, payload_mass=1000.0)
     sim.set_command(boom=0.8, stick=-0.8)
     sim.advance_to(0.05)
+    # the monitor's look-ahead (and the guard's): a prediction restarts a simulator from a
+    # snapshot, entering phase 1 through the tip guards' Python entry
+    Predictor(machine).predict(snapshot(sim), horizon=0.05)
     node_entries(machine)
     return time.perf_counter() - t0
 
