@@ -38,6 +38,11 @@ def warm_up() -> float:
     # the monitor's look-ahead (and the guard's): a prediction restarts a simulator from a
     # snapshot, entering phase 1 through the tip guards' Python entry
     Predictor(machine).predict(snapshot(sim), horizon=0.05)
+    # a tip and its landing (a tip guard's crossing, the tip onset's check of the moments, an
+    # impact): met otherwise only in the middle of a live run or a look-ahead
+    tip = Simulator(machine, boom_angle=0.0, stick_angle=-1.3, payload_mass=5000.0)
+    tip.set_command(boom=0.0, stick=1.0)
+    tip.advance_to(0.4)
     node_entries(machine)
     return time.perf_counter() - t0
 
