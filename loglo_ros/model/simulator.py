@@ -1074,7 +1074,12 @@ class Simulator:
         if g.kind is GuardKind.TIP:
             tp, yp = past()
             self._pieces[-1].t1 = tp
-            m_f, m_r = resting_moments(self._ctx, self._inp, tp, yp)
+            if self._compiled_path:   # the tip guards are the first two of phase 1's segment
+                assert self._seg is not None
+                g_past = _segment_guards(tp, yp, *self._seg)
+                m_f, m_r = float(g_past[0]), float(g_past[1])
+            else:
+                m_f, m_r = resting_moments(self._ctx, self._inp, tp, yp)
             new = select_phase(m_f, m_r)
             if new is Phase.STABLE:  # grazing: the guard came back; carry on in phase 1
                 self._begin_segment(tp, yp, phase, check_entry=False)
