@@ -16,7 +16,6 @@ from .modes import Phase
 from .params import Machine, load_machine
 from .planar import five_link_model
 from .plant import make_plant
-from .predict import Predictor, snapshot
 from .simulator import Simulator
 
 __all__ = ["CompiledModel", "flush_if_stale", "node_entries", "source_digest", "warm_up"]
@@ -25,8 +24,8 @@ __all__ = ["CompiledModel", "flush_if_stale", "node_entries", "source_digest", "
 def warm_up() -> float:
     """Compile (or load from numba's disk cache) everything the compiled path runs; seconds.
 
-    A first run in a new environment compiles for about 11 s of CPU (one core; the table:
-    ``benchmarks/bench_compile.py``); a later process loads the cache in about 0.15 s. Call it
+    A first run in a new environment compiles for about 14-15 s of CPU (one core; the table:
+    ``benchmarks/bench_compile.py``); a later process loads the cache in about 0.13 s. Call it
     before timing-sensitive work (tests that start nodes as subprocesses, a benchmark) so that
     none of them pays the compilation inside its timeout.
     """
@@ -35,14 +34,6 @@ def warm_up() -> float:
     sim = Simulator(machine, boom_angle=0.5, stick_angle=-1.5, payload_mass=1000.0)
     sim.set_command(boom=0.8, stick=-0.8)
     sim.advance_to(0.05)
-    # the monitor's look-ahead (and the guard's): a prediction restarts a simulator from a
-    # snapshot, entering phase 1 through the tip guards' Python entry
-    Predictor(machine).predict(snapshot(sim), horizon=0.05)
-    # a tip and its landing (a tip guard's crossing, the tip onset's check of the moments, an
-    # impact): met otherwise only in the middle of a live run or a look-ahead
-    tip = Simulator(machine, boom_angle=0.0, stick_angle=-1.3, payload_mass=5000.0)
-    tip.set_command(boom=0.0, stick=1.0)
-    tip.advance_to(0.4)
     node_entries(machine)
     return time.perf_counter() - t0
 
