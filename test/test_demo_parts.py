@@ -92,7 +92,9 @@ def test_mcap_round_trip_decodes_with_mcap_ros2_and_rosbags(tmp_path):
     assert got[2][3].status[0].level == 1 and got[2][2].status[0].hardware_id == "hw"
 
 
-@pytest.mark.skipif(sys.version_info < (3, 11), reason="python -P needs Python 3.11")
+@pytest.mark.skipif(sys.version_info < (3, 11),
+                    reason="the launcher keeps a checkout off a node's sys.path with python -P, "
+                    "which Python 3.11 added; on 3.10 it cannot")
 def test_a_node_process_runs_this_loglo_ros_not_a_checkout_in_its_working_directory(tmp_path):
     # a decoy package where a source checkout would be: `python -m` would import it first
     decoy = tmp_path / "loglo_ros"
