@@ -139,6 +139,28 @@ class SupplyRec(NamedTuple):
     cavitation_band: float
 
 
+class MotorRec(NamedTuple):
+    """A hydraulic motor driving a joint through a gear train (the swing drive; SI).
+
+    displacement: m^3 per radian of the joint (the motor's per revolution times the gear
+    ratio over 2 pi); efficiency: the mechanical efficiency of motor and gears (-), which
+    scales the torque; volume: m^3 of oil on each side (motor and lines); leakage:
+    m^3/(s Pa) across the motor, side A to side B.
+    """
+
+    displacement: float
+    efficiency: float
+    volume: float
+    leakage: float
+
+
+class MotorCircuitRec(NamedTuple):
+    """A valve and the motor it drives (the swing's third circuit)."""
+
+    motor: MotorRec
+    valve: ValveRec
+
+
 class CircuitRec(NamedTuple):
     """One circuit's records: the cylinder and its valve."""
 
@@ -542,7 +564,39 @@ def circuit_rates_at(h: SupplyRec, p: CircuitRec, q: float, qdot: float, s: floa
     ``qdot``, :mod:`.jacobian`) reuses them instead of solving eq. (12) again: the same numbers.
     """
     c = p.cyl
-    v = p.valve
+    qi, qo = port_flows(h, p.valve, P_i, P_o, a_PA, a_BT, a_PB, a_AT, P_s)
+    X, dXdq = cylinder_kinematics(c, q)
+    Xdot = dXdq * qdot
+    V_i = c.dead_volume + c.A_i * X
+    V_o = c.dead_volume + c.A_o * (c.stroke - X)
+    # within the end stops the volumes shrink by at most a few mm of penetration
+    if V_i < 0.5 * c.dead_volume:
+        V_i = 0.5 * c.dead_volume
+    if V_o < 0.5 * c.dead_volume:
+        V_o = 0.5 * c.dead_volume
+    q_leak = c.leakage * (P_i - P_o)                                # across the piston
+    ni = qi - q_leak - c.A_i * Xdot
+    no = c.A_o * Xdot + qo + q_leak
+    dP_i, dP_o = chamber_rates(h, ni, no, V_i, V_o, P_i, P_o)     # (13), (14)
+    F = P_i * c.A_i - P_o * c.A_o - c.friction * Xdot              # (15) + friction
+    if X < 0.0 or X > c.stroke:
+        F += end_stop_force(c, X, Xdot)
+    if u > 1.0:
+        u = 1.0
+    elif u < -1.0:
+        u = -1.0
+    return dP_i, dP_o, (u - s) / p.valve.tau_spool, F * dXdq, P_s  # (16)
+
+
+@jit_inline
+def port_flows(h: SupplyRec, v: ValveRec, P_i: float, P_o: float, a_PA: float, a_BT: float,
+               a_PB: float, a_AT: float, P_s: float) -> tuple[float, float]:
+    """Net flows (m^3/s) into the two ports of an actuator through its valve, (10)-(11).
+
+    The metering edges at areas (m^2) ``a_PA``.. ``a_AT`` from the supply at ``P_s`` and to
+    the tank, the port reliefs and the make-up checks of the ports at ``P_i`` and ``P_o``
+    (Pa): what a cylinder's head and rod side and a motor's two sides receive alike.
+    """
     k = h.k
     lam = h.dp_lam
     lam2 = lam * lam
@@ -573,18 +627,17 @@ def circuit_rates_at(h: SupplyRec, p: CircuitRec, q: float, qdot: float, s: floa
     elif P_o < Pt:
         d = Pt - P_o
         qo += k * v.a_makeup * d / math.sqrt(math.sqrt(d * d + lam2))
-    X, dXdq = cylinder_kinematics(c, q)
-    Xdot = dXdq * qdot
-    V_i = c.dead_volume + c.A_i * X
-    V_o = c.dead_volume + c.A_o * (c.stroke - X)
-    # within the end stops the volumes shrink by at most a few mm of penetration
-    if V_i < 0.5 * c.dead_volume:
-        V_i = 0.5 * c.dead_volume
-    if V_o < 0.5 * c.dead_volume:
-        V_o = 0.5 * c.dead_volume
-    q_leak = c.leakage * (P_i - P_o)                                # across the piston
-    ni = qi - q_leak - c.A_i * Xdot
-    no = c.A_o * Xdot + qo + q_leak
+    return qi, qo
+
+
+@jit_inline
+def chamber_rates(h: SupplyRec, ni: float, no: float, V_i: float, V_o: float, P_i: float,
+                  P_o: float) -> tuple[float, float]:
+    """Pressure rates (Pa/s) of two chambers of volumes ``V_i``, ``V_o`` (m^3), (13)-(14).
+
+    ``ni``, ``no``: the net flows into them (m^3/s); an emptying chamber near the vapour
+    pressure loses its stiffness over ``cavitation_band``.
+    """
     dP_i = h.beta / V_i * ni                                       # (13)
     dP_o = h.beta / V_o * no                                       # (14), qo = -Q_o
     # cavitation: an emptying chamber near the vapour pressure loses its stiffness
@@ -597,14 +650,41 @@ def circuit_rates_at(h: SupplyRec, p: CircuitRec, q: float, qdot: float, s: floa
         x = P_o - h.P_vapour
         if x < 20.0 * band:
             dP_o *= -math.expm1(-x / band) if x > 0.0 else 0.0
-    F = P_i * c.A_i - P_o * c.A_o - c.friction * Xdot              # (15) + friction
-    if X < 0.0 or X > c.stroke:
-        F += end_stop_force(c, X, Xdot)
+    return dP_i, dP_o
+
+
+@jit
+def motor_rates(h: SupplyRec, p: MotorCircuitRec, qdot: float, s: float, P_a: float,
+                P_b: float, u: float) -> tuple[float, float, float, float, float]:
+    """Right-hand side of a motor circuit: the valve of eqs. (10)-(12), a motor for a cylinder.
+
+    ``qdot``: the driven joint's rate (rad/s); ``s``: the spool; ``P_a``, ``P_b``: the
+    pressures (Pa) of the side a positive spool feeds (the joint turns to +q) and of the other;
+    ``u``: the command. Returns ``(dP_a, dP_b, ds, tau, P_s)`` as :func:`circuit_rates`: the
+    swept flow ``displacement * qdot`` leaves side A and enters side B, the leakage crosses
+    from A to B, and the torque on the joint is ``efficiency * displacement * (P_a - P_b)``.
+    The port reliefs are the motor's crossover reliefs: with the spool closed, a turning load
+    is braked at the relief pressure (the make-up check feeds the other side from the tank).
+    """
+    a_PA, a_BT, a_PB, a_AT, a_e = valve_areas(p.valve, s)
+    P_s = supply_pressure(h, a_PA, a_PB, a_e, P_a, P_b)
+    qa, qb = port_flows(h, p.valve, P_a, P_b, a_PA, a_BT, a_PB, a_AT, P_s)
+    m = p.motor
+    swept = m.displacement * qdot
+    q_leak = m.leakage * (P_a - P_b)
+    dP_a, dP_b = chamber_rates(h, qa - q_leak - swept, qb + q_leak + swept, m.volume,
+                               m.volume, P_a, P_b)
     if u > 1.0:
         u = 1.0
     elif u < -1.0:
         u = -1.0
-    return dP_i, dP_o, (u - s) / v.tau_spool, F * dXdq, P_s        # (16)
+    return dP_a, dP_b, (u - s) / p.valve.tau_spool, motor_torque(m, P_a, P_b), P_s
+
+
+@jit
+def motor_torque(m: MotorRec, P_a: float, P_b: float) -> float:
+    """Joint torque (N m) of a motor circuit from its two pressures (Pa)."""
+    return m.efficiency * m.displacement * (P_a - P_b)
 
 
 @jit
@@ -617,6 +697,7 @@ def actuator_torque(c: CylinderRec, q: float, qdot: float, P_i: float, P_o: floa
 
 
 _py_circuit_rates = direct(circuit_rates)
+_py_motor_rates = direct(motor_rates)
 _py_actuator_torque = direct(actuator_torque)
 _py_cylinder_kinematics = direct(cylinder_kinematics)
 _py_end_stop_force = direct(end_stop_force)
@@ -831,8 +912,16 @@ def _circuit(data: Any, src: Source, key: str, name: str) -> CircuitParams:
                          dead_volume=num["dead_volume"], a=a, b=b, phi=phi,
                          retracted_length=Lr, stop_stiffness=num["stop_stiffness"],
                          stop_damping=damping, friction=friction, leakage=leakage)
-    vkey = f"{ckey}.valve"
-    va = src.mapping(d["valve"], vkey)
+    return CircuitParams(name=name, cylinder=cyl, valve=valve_from_mapping(d["valve"], src,
+                                                                       f"{ckey}.valve"))
+
+
+def valve_from_mapping(data: Any, src: Source, vkey: str) -> ValveParams:
+    """Validate one spool valve's mapping (``<circuit>.valve``) into :class:`ValveParams`.
+
+    The rules of :func:`hydraulics_from_mapping` for a valve; the error names ``vkey.<field>``.
+    """
+    va = src.mapping(data, vkey)
     src.keys(va, vkey, required=_VALVE)
     overlap = src.number(va, vkey, "overlap", minimum=0.0, maximum=0.95)
     closed = src.number(va, vkey, "bypass_closed", maximum=1.0)
@@ -840,7 +929,7 @@ def _circuit(data: Any, src: Source, key: str, name: str) -> CircuitParams:
         raise src.error(f"{vkey}.bypass_closed",
                         f"the bypass must close after the metering edges open: must be > "
                         f"overlap {overlap:g} and <= 1, got {closed:g}")
-    valve = ValveParams(
+    return ValveParams(
         a_i_max=src.number(va, vkey, "a_i_max", positive=True),
         a_o_max=src.number(va, vkey, "a_o_max", positive=True),
         a_e_neutral=src.number(va, vkey, "a_e_neutral", positive=True),
@@ -850,7 +939,6 @@ def _circuit(data: Any, src: Source, key: str, name: str) -> CircuitParams:
         bypass_closed=closed,
         bypass_exponent=src.number(va, vkey, "bypass_exponent", minimum=1.0, maximum=6.0),
     )
-    return CircuitParams(name=name, cylinder=cyl, valve=valve)
 
 
 def hydraulics_from_mapping(mapping: Any, src: Source | None = None, key: str = "hydraulics"

@@ -25,7 +25,15 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from .hydraulics import HydraulicParams, check_stroke_covers, hydraulics_from_mapping
+from .hydraulics import (
+    HydraulicParams,
+    MotorCircuitRec,
+    MotorRec,
+    ValveParams,
+    check_stroke_covers,
+    hydraulics_from_mapping,
+    valve_from_mapping,
+)
 from .yamlio import Source, load_yaml
 
 __all__ = [
@@ -171,12 +179,27 @@ class SwingDrive:
 
     displacement: m^3 per motor revolution; gear_ratio: motor revolutions per revolution of
     the upper structure (the whole reduction, planetary and pinion on the slewing ring);
-    brake_torque: N m, the holding torque of the spring-applied swing brake at the motor shaft.
+    brake_torque: N m, the holding torque of the spring-applied swing brake at the motor shaft;
+    efficiency: the mechanical efficiency of motor and gears (-); line_volume: m^3 of oil on
+    each side of the motor (motor and lines to the valve); leakage: m^3/(s Pa) across the motor.
     """
 
     displacement: float
     gear_ratio: float
     brake_torque: float
+    efficiency: float
+    line_volume: float
+    leakage: float
+
+    @property
+    def displacement_at_axis(self) -> float:
+        """m^3 of oil per radian of swing: ``displacement * gear_ratio / (2 pi)``."""
+        return self.displacement * self.gear_ratio / (2.0 * math.pi)
+
+    def record(self) -> MotorRec:
+        """The :class:`~.hydraulics.MotorRec` of the drive, for the compiled equations."""
+        return MotorRec(self.displacement_at_axis, self.efficiency, self.line_volume,
+                        self.leakage)
 
     @property
     def brake_torque_at_axis(self) -> float:
@@ -189,7 +212,9 @@ class Swing:
     """The swing joint and what it carries (``swing`` section plus the arm's inertia tensors).
 
     axis: (x3, z3) m, where the vertical swing axis (parallel to y3) pierces the x3-z3 plane
-    of frame 3; upper: the upper structure; drive: the swing motor; boom_inertia,
+    of frame 3; upper: the upper structure; drive: the swing motor; valve: the swing circuit's
+    spool valve (``swing.valve``; the pump and reliefs are the hydraulics section's, one pump
+    section per circuit as for boom and stick); boom_inertia,
     stick_inertia: (3, 3) kg m^2 tensors about the links' centres of mass in their DH frames
     4 and 5 (zz equal to the planar ``links.*.inertia``).
 
@@ -197,7 +222,10 @@ class Swing:
     paper's base (Table II): carriage_mass = m_base - m_upper (kg), carriage_cg (x3, y3, z3)
     m in frame 3 at swing 0 such that both together have the base's mass and centre, and
     carriage_izz (kg m^2, about the carriage's centre, about z3) such that both together have
-    the base's planar inertia about its centre. Derived once, at load.
+    the base's planar inertia about its centre. Derived once, at load. carriage_ixx,
+    carriage_iyy: kg m^2 about the carriage's centre, about its x (along the tracks: the roll
+    over a side edge) and y (vertical) axes (``swing.carriage``); the carriage is taken
+    symmetric about its x-y plane and its principal axes along C's.
     """
 
     axis: tuple[float, float]
@@ -208,6 +236,19 @@ class Swing:
     carriage_mass: float
     carriage_cg: tuple[float, float, float]
     carriage_izz: float
+    carriage_ixx: float
+    carriage_iyy: float
+    valve: ValveParams
+
+    def circuit(self) -> MotorCircuitRec:
+        """The swing circuit's record (motor and valve) for the compiled equations."""
+        return MotorCircuitRec(self.drive.record(), self.valve.record())
+
+    @property
+    def carriage_inertia(self) -> Tensor:
+        """The carriage's inertia tensor (kg m^2) about its centre, carriage-frame axes."""
+        return ((self.carriage_ixx, 0.0, 0.0), (0.0, self.carriage_iyy, 0.0),
+                (0.0, 0.0, self.carriage_izz))
 
 
 @dataclass(frozen=True)
@@ -324,9 +365,11 @@ def machine_from_mapping(data: Any, src: Source | None = None) -> Machine:
 
 
 _FOOTPRINT_KEYS = ("track_length", "gauge", "shoe_width")
-_SWING_KEYS = ("axis", "upper_structure", "motor")
+_SWING_KEYS = ("axis", "upper_structure", "motor", "carriage", "valve")
+_CARRIAGE_KEYS = ("inertia_xx", "inertia_yy")
 _UPPER_KEYS = ("mass", "cg", "inertia")
-_MOTOR_KEYS = ("displacement", "gear_ratio", "brake_torque")
+_MOTOR_KEYS = ("displacement", "gear_ratio", "brake_torque", "efficiency", "line_volume",
+               "leakage")
 
 
 def _three_d(top: Mapping[str, Any], src: Source, d3: float, edges: Edges, base: Link,
@@ -389,7 +432,10 @@ def _three_d(top: Mapping[str, Any], src: Source, d3: float, edges: Edges, base:
     mo = src.mapping(sw["motor"], "swing.motor")
     src.keys(mo, "swing.motor", required=_MOTOR_KEYS)
     drive = SwingDrive(*(src.number(mo, "swing.motor", k, positive=True)
-                         for k in _MOTOR_KEYS))
+                         for k in _MOTOR_KEYS[:5]), src.number(mo, "swing.motor", "leakage",
+                                                               minimum=0.0))
+    if drive.efficiency > 1.0:
+        raise src.error("swing.motor.efficiency", f"must be in (0, 1], got {drive.efficiency:g}")
 
     m_c = base.mass - m_u
     if not m_c > 0.0:
@@ -409,9 +455,20 @@ def _three_d(top: Mapping[str, Any], src: Source, d3: float, edges: Edges, base:
     if not izz > 0.0:
         raise src.error(f"{key}.inertia", f"leaves the carriage a planar inertia of {izz:.4g} "
                                           f"kg m^2 (links.base.inertia is the whole base's)")
+    ca = src.mapping(sw["carriage"], "swing.carriage")
+    src.keys(ca, "swing.carriage", required=_CARRIAGE_KEYS)
+    ixx, iyy = (src.number(ca, "swing.carriage", k, positive=True) for k in _CARRIAGE_KEYS)
+    moments = sorted((ixx, iyy, izz))
+    if moments[2] > moments[0] + moments[1]:
+        raise src.error("swing.carriage", f"the carriage's principal inertias (x {ixx:g}, y "
+                                          f"{iyy:g}, z {izz:.6g} kg m^2, z derived from "
+                                          f"links.base) are no rigid body's: the largest is "
+                                          f"more than the sum of the other two")
     boom_t, stick_t = tensors["boom"], tensors["stick"]
     assert boom_t is not None and stick_t is not None   # checked above
-    return footprint, Swing((ax, az), upper, drive, boom_t, stick_t, m_c, cc, izz)
+    valve = valve_from_mapping(sw["valve"], src, "swing.valve")
+    return footprint, Swing((ax, az), upper, drive, boom_t, stick_t, m_c, cc, izz, ixx, iyy,
+                            valve)
 
 
 def _tensor(src: Source, data: Mapping[str, Any], key: str, name: str) -> Tensor:

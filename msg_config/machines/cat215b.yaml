@@ -172,7 +172,7 @@ swing:
     # (-sum m x y about the centre) is positive because the counterweight is behind and above.
     inertia: [[5060.0, 2310.0, 0.0], [2310.0, 19900.0, 0.0], [0.0, 0.0, 17100.0]]
   motor:
-    # Validated now, used by the swing dynamics to come (issue 20). Assumption: a 130 cm^3/rev
+    # The swing dynamics (spatial.py, hydraulics.motor_rates). Assumption: a 130 cm^3/rev
     # swash-plate swing motor (1.30e-4 m^3/rev), the size fitted to 20 t excavators (the
     # "M5X130" class), with the Cat 320's swing figures below.
     displacement: 1.30e-4
@@ -188,8 +188,52 @@ swing:
     # 107 kN m about the swing axis: it holds the upper structure against the full drive and
     # against gravity with 5000 kg at 7 m reach on a 10 deg cross slope (about 93 kN m). It is
     # a parking brake (it engages when the swing stops); a moving swing is braked by the
-    # motor's crossover reliefs, a hydraulic parameter of the swing circuit to come.
+    # motor's crossover reliefs (the port reliefs of motor_rates, at hydraulics.P_relief).
     brake_torque: 720.0
+    # Assumption: 90 % mechanical efficiency of motor and gears together, the figure the gear
+    # ratio above is derived with; it scales the motor's torque (the swing torque is
+    # 0.9 * 1.30e-4 * 148 / (2 pi) = 2.76e-3 N m per Pa of pressure difference: 71.7 kN m at
+    # this file's 26 MPa relief, the Cat 320's 74 kN m at its 26.8 MPa).
+    efficiency: 0.9
+    # Assumption: 2.0 L of oil on each side (the motor's own ~0.3 L and about 5 m of 1"
+    # hose to the valve). With the 3.06e-3 m^3/rad of the drive at the axis the swing's
+    # hydraulic stiffness is 2 beta D^2 / V = 9.4e6 N m/rad: about 1.3 Hz against the
+    # ~1.5e5 kg m^2 of a loaded upper structure about the axis, the swing oscillation
+    # excavator operators know (1-2 Hz).
+    line_volume: 2.0e-3
+    # Assumption: 5e-12 m^3/(s Pa) across the motor, about 5 % of its full flow at the relief
+    # pressure (an axial-piston motor's volumetric efficiency of ~95 %): the reason a parked
+    # swing needs its brake.
+    leakage: 5.0e-12
+  valve:
+    # The swing spool of the open-centre valve bank, a third circuit as for boom and stick
+    # (the paper's section 2 and Fig. 1). Assumption: the stick spool's numbers, with the
+    # return metering opened as far as the supply side (a motor's two sides are equal, so the
+    # spool is symmetric: a_o_max = a_i_max). Full flow (200 L/min) turns the upper structure
+    # at 3.333e-3 / 3.06e-3 = 1.09 rad/s, 10.4 rpm (the Cat 320: 11.3 rpm).
+    a_i_max: 2.5e-4
+    a_o_max: 2.5e-4
+    a_e_neutral: 4.0e-4
+    bypass_closed: 0.75
+    bypass_exponent: 3.0
+    overlap: 0.25
+    tau_spool: 0.05
+    a_makeup: 5.0e-4
+  carriage:
+    # The carriage's inertia about its centre (kg m^2) for the roll over a side edge (x, along
+    # the tracks) and the yaw (y, vertical); its z (pitch) inertia is derived above from the
+    # paper's base: 69853 kg m^2. Assumption, from blocks of the 5000 kg the upper structure
+    # leaves: 3500 kg in the two track groups (chains, rollers, frames), each 5.0 x 0.9 x 0.6 m
+    # (length, height, width) at 1.19 m (half the gauge) from the centre line, and 1500 kg of
+    # car body, 2.0 x 1.0 x 3.0 m, between them. Roll, x: sum m (y^2 + z^2) =
+    # 3500 (1.19^2 + (0.9^2 + 0.6^2) / 12) + 1500 (1.0^2 + 3.0^2) / 12 = 5297 + 1250, rounded
+    # 6500. Yaw, y: sum m (x^2 + z^2) is the pitch's sum m (x^2 + y^2) with the heights traded
+    # for the widths: 69853 + [3500 (1.19^2 + 0.6^2 / 12) + 1500 * 3.0^2 / 12]
+    # - [3500 * 0.9^2 / 12 + 1500 * 1.0^2 / 12] = 69853 + 6186 - 361, rounded 75700. (Such
+    # blocks alone would give a pitch inertia near 11000: the paper's base inertia is kept and
+    # the yaw follows it, so the tensor stays one of a rigid body, which the loader checks.)
+    inertia_xx: 6500.0
+    inertia_yy: 75700.0
 
 # Hydraulics, eqs. (10)-(16), owned by loglo_ros/model/hydraulics.py (helper M2). SI units:
 # Pa (gauge), m, m^2, m^3, m^3/s, s, rad. The paper gives no hydraulic parameter (NOTES.md
