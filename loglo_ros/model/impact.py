@@ -30,14 +30,17 @@ from .kinematics import FRONT, check_edge, other_edge
 from .modes import ImpactOutcome, Phase
 from .params import Machine
 from .planar import PlanarModel, five_link_model
+from .spatial import NO_HINGE, SpatialRec, impact_matrices, opposite_edge
 
 __all__ = [
     "ImpactResult",
     "arm_locked_impact",
     "base_impact",
     "constrained_impact",
+    "FootprintImpact",
     "edge_b_jacobian",
     "five_link_state",
+    "footprint_impact",
     "impact_outcome",
     "plastic_impact",
     "plastic_impulse",
@@ -229,3 +232,65 @@ def constrained_impact(D: np.ndarray, J: np.ndarray, v: np.ndarray, target: np.n
     Dinv_Jt = np.linalg.solve(D, J.T)
     lam = np.linalg.solve(J @ Dinv_Jt, target - J @ v)
     return v + Dinv_Jt @ lam, lam
+
+
+@dataclass(frozen=True, eq=False)
+class FootprintImpact:
+    """What the landing of a base that turned on an edge of the footprint did (3D, step 5).
+
+    edge: the edge index it turned on; lands: the edge that struck the ground (the opposite
+    one); pivot: the edge index it turns on after the impact (rocking: ``lands``) or None
+    (at rest on the footprint); qd_before: (hinge, psi, q4, q5) rates before (rad/s);
+    qd_after: the rates after, in the same order (hinge rate about ``pivot``'s axis, 0 at
+    rest; the swing's 0 when it is braked); kinetic energies before and after (J).
+    """
+
+    edge: int
+    lands: int
+    pivot: int | None
+    qd_before: np.ndarray
+    qd_after: np.ndarray
+    kinetic_energy_before: float
+    kinetic_energy_after: float
+
+
+def footprint_impact(rec: SpatialRec, edge: int, psi: float, q4: float, q5: float,
+                     qd: Sequence[float], *, swing_locked: bool, rest_rate_tolerance: float
+                     ) -> FootprintImpact:
+    """Reset map of a base turning on ``edge`` whose opposite edge strikes the ground (3D).
+
+    The planar :func:`base_impact` on any edge of the footprint: (A13) as the D-orthogonal
+    projection of the rates before onto the motions the ground leaves open
+    (:func:`~.spatial.impact_matrices`). First the base may go on turning on the edge that
+    landed; if its rate about that edge is below ``rest_rate_tolerance`` (rad/s) or would
+    press the far side (the edge it turned on) into the ground, the base comes to rest on the
+    footprint and the arm keeps the rates of the plastic impact on the whole footprint (the
+    planar step 5). ``qd``: (hinge, psi, q4, q5) rates before (rad/s); ``swing_locked``: the
+    swing brake holds (the swing's rate stays 0: its column is left out of both sides, the
+    brake takes the impulse about the swing axis).
+    """
+    v = np.array([float(x) for x in qd])
+    keep = np.array([0, 2, 3]) if swing_locked else np.arange(4)
+    if swing_locked:
+        v[1] = 0.0
+    lands = opposite_edge(edge)
+    k, d = impact_matrices(rec, edge, lands, psi, q4, q5)
+    _, d_before = impact_matrices(rec, edge, edge, psi, q4, q5)
+    ke_before = 0.5 * float(v @ d_before @ v)
+    ks, ds = k[np.ix_(keep, keep)], d[np.ix_(keep, keep)]
+    after = np.zeros(4)
+    after[keep] = np.linalg.solve(ds, ks @ v[keep])
+    # the hinge angle about an edge is < 0 when lifted: a negative rate lifts the base
+    rests = abs(after[0]) < rest_rate_tolerance or after[0] > 0.0
+    pivot: int | None = lands
+    if rests:
+        kr, dr = impact_matrices(rec, edge, NO_HINGE, psi, q4, q5)
+        keep_r = keep[1:] - 1                  # (psi, q4, q5) rows of the rest chain
+        after = np.zeros(4)
+        after[keep_r + 1] = np.linalg.solve(dr[np.ix_(keep_r, keep_r)], kr[np.ix_(keep_r, keep)]
+                                            @ v[keep])
+        ke_after = 0.5 * float(after[1:] @ dr @ after[1:])
+        pivot = None
+    else:
+        ke_after = 0.5 * float(after @ d @ after)
+    return FootprintImpact(edge, lands, pivot, v, after, ke_before, ke_after)

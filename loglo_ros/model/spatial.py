@@ -53,7 +53,9 @@ __all__ = [
     "chain_terms",
     "chain_geometry",
     "edge_index",
+    "impact_matrices",
     "mechanical_energy",
+    "opposite_edge",
     "pack_spatial",
     "rest_edge_moments",
     "rnea",
@@ -173,6 +175,14 @@ def edge_index(name: str) -> int:
     if name not in FOOTPRINT_EDGES:
         raise ValueError(f"edge must be one of {', '.join(FOOTPRINT_EDGES)}, got {name!r}")
     return FOOTPRINT_EDGES.index(name)
+
+
+def opposite_edge(edge: int) -> int:
+    """The edge index across the footprint from ``edge``: the one that lands (front <-> rear,
+    left <-> right)."""
+    if edge not in (0, 1, 2, 3):
+        raise ValueError(f"edge must be an index 0..3, got {edge!r}")
+    return (1, 0, 3, 2)[edge]
 
 
 # =========================================================================================
@@ -384,13 +394,66 @@ def mechanical_energy(P: SpatialRec, hinge: int, q: np.ndarray, qd: np.ndarray) 
     """Kinetic plus potential energy (J) of the chain, potential zero at the origin."""
     d, _ = chain_terms(P, hinge, q, np.zeros(q.shape[0]))
     if hinge == NO_HINGE:
-        cen = chain_geometry(P, hinge, 0.0, q[0], q[1], q[2])[2]
-        mas = chain_geometry(P, hinge, 0.0, q[0], q[1], q[2])[4]
+        geo = chain_geometry(P, hinge, 0.0, q[0], q[1], q[2])
     else:
-        cen = chain_geometry(P, hinge, q[0], q[1], q[2], q[3])[2]
-        mas = chain_geometry(P, hinge, q[0], q[1], q[2], q[3])[4]
+        geo = chain_geometry(P, hinge, q[0], q[1], q[2], q[3])
+    cen, mas = geo[2], geo[4]
     g = np.array([P.gx, P.gy, P.gz])
     pot = 0.0
     for i in range(mas.shape[0]):
         pot -= mas[i] * (g @ cen[i])
     return 0.5 * (qd @ (d @ qd)) + pot
+
+
+@jit
+def _jacobians(pts: np.ndarray, axs: np.ndarray, cen: np.ndarray, first: int
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """The velocity Jacobians of the four bodies for the joints ``first``..3 of a hinge chain.
+
+    Returns (Jv, Jw), each (4, 4 - first, 3): the centre's velocity and the angular velocity
+    of body i per unit rate of joint j (zero for a joint after the body, and the carriage's
+    rows zero when the hinge is not among the joints: the base at rest).
+    """
+    nj = 4 - first
+    jv = np.zeros((4, nj, 3))
+    jw = np.zeros((4, nj, 3))
+    for j in range(nj):
+        k = first + j
+        for i in range(k, 4):
+            jv[i, j] = np.cross(axs[k], cen[i] - pts[k])
+            jw[i, j] = axs[k]
+    return jv, jw
+
+
+@jit
+def impact_matrices(P: SpatialRec, before: int, after: int, psi: float, q4: float, q5: float
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """(K, D) of the plastic impact (A13) of a base that turned on edge ``before`` and lands.
+
+    At the landing the base is back on the footprint (hinge angle 0). The motions open after
+    it are those of the chain on edge ``after`` (an edge index: the base may turn on that edge)
+    or, for :data:`NO_HINGE`, of the arm on the resting base. The contact impulse acts where
+    those motions leave the ground still, so it does no work on them and the momentum along
+    each of them is kept: ``D qd_after = K qd_before``, with D (n, n) the mass matrix of the
+    chain after and K (n, 4) the cross inertia ``sum_i m_i Jv_a^T Jv_b + Jw_a^T I_i Jw_b``
+    between its motions and the chain's before (n = 4 on an edge, 3 at rest: psi, q4, q5).
+    This is (A13)'s D-orthogonal projection of the velocity before onto the motions after.
+    """
+    pts_b, axs_b, cen, ten, mas, _ = chain_geometry(P, before, 0.0, psi, q4, q5)
+    jv_b, jw_b = _jacobians(pts_b, axs_b, cen, 0)
+    if after == NO_HINGE:
+        jv_a, jw_a = _jacobians(pts_b, axs_b, cen, 1)
+    else:
+        pts_a, axs_a, _, _, _, _ = chain_geometry(P, after, 0.0, psi, q4, q5)
+        jv_a, jw_a = _jacobians(pts_a, axs_a, cen, 0)
+    na = jv_a.shape[1]
+    k = np.zeros((na, 4))
+    d = np.zeros((na, na))
+    for i in range(4):
+        for a in range(na):
+            iwa = ten[i] @ jw_a[i, a]
+            for b in range(4):
+                k[a, b] += mas[i] * (jv_a[i, a] @ jv_b[i, b]) + jw_b[i, b] @ iwa
+            for b in range(na):
+                d[a, b] += mas[i] * (jv_a[i, a] @ jv_a[i, b]) + jw_a[i, b] @ iwa
+    return k, d
