@@ -92,7 +92,8 @@ class SpatialRec(NamedTuple):
     pivot: (x, y, z) of the boom pivot from the swing axis point, frame-3 axes (m); a4, a5:
     boom and stick lengths (m); gx, gy, gz: gravity in C (m/s^2); edges: per edge of
     :data:`~.footprint.FOOTPRINT_EDGES` its midpoint (px, py, pz) and axis (ax, ay, az) in C,
-    six floats each, in that order; payload: kg (information).
+    six floats each, in that order; half_lengths: half of each edge's length (m), the
+    reach of a line contact along it; payload: kg (information).
     """
 
     carriage: SpatialBody
@@ -106,6 +107,7 @@ class SpatialRec(NamedTuple):
     gy: float
     gz: float
     edges: tuple[tuple[float, float, float, float, float, float], ...]
+    half_lengths: tuple[float, float, float, float]
     payload: float
 
 
@@ -156,8 +158,10 @@ def pack_spatial(machine: Machine, payload_mass: float = 0.0, slope: float = 0.0
     folded = folded_stick(machine, payload_mass)
     assert abs(ms - folded.mass) <= 1e-9 * ms     # one payload law: the planar fold's
     g = carriage_gravity(machine.gravity, slope, cross_slope)
+    polygon = support_polygon(machine)
     edges = tuple((float(e.point[0]), float(e.point[1]), float(e.point[2]), float(e.axis[0]),
-                   float(e.axis[1]), float(e.axis[2])) for e in support_polygon(machine))
+                   float(e.axis[1]), float(e.axis[2])) for e in polygon)
+    halves = tuple(0.5 * float(e.length) for e in polygon)
     p3 = -a3
     return SpatialRec(
         carriage=_body(sw.carriage_mass, (cc[0], cc[1], cc[2]), ci),
@@ -167,7 +171,8 @@ def pack_spatial(machine: Machine, payload_mass: float = 0.0, slope: float = 0.0
         stick=_body(ms, (cs[0], cs[1], cs[2]), ts),
         pivot=(float(p3[0]), float(p3[1]), float(p3[2])),
         a4=float(a4), a5=float(a5), gx=float(g[0]), gy=float(g[1]), gz=float(g[2]),
-        edges=edges, payload=float(payload_mass))
+        edges=edges, half_lengths=(halves[0], halves[1], halves[2], halves[3]),
+        payload=float(payload_mass))
 
 
 def edge_index(name: str) -> int:
