@@ -36,7 +36,7 @@ from .hybrid.simulator import Simulator
 from .modes import Phase
 from .params import Machine, load_machine
 from .plots import plot_run
-from .scenario import Scenario, check_in_limits
+from .scenario import Scenario, check_in_limits, planar_only
 
 __all__ = ["COLUMNS", "RunResult", "build_simulator", "run_scenario", "summarize",
            "write_outputs"]
@@ -89,8 +89,10 @@ def build_simulator(scenario: Scenario, machine: Machine | None = None, *,
                     tolerances: Tolerances | None = None) -> Simulator:
     """A :class:`Simulator` set up with the scenario's initial state, schedules, triggers.
 
-    Payload events too. Initial angles outside the joint limits are a ConfigError.
+    Payload events too. Initial angles outside the joint limits are a ConfigError, and so is
+    a scenario of the 3D model (:func:`~.scenario.planar_only`).
     """
+    planar_only(scenario, "the planar simulator")
     if machine is None:
         machine = load_machine(scenario.machine_file)
     lim = machine.limits

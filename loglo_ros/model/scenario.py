@@ -48,6 +48,8 @@ from ..paths import default_machine_file
 from .yamlio import Source, join_key, load_yaml
 
 CIRCUITS = ("boom", "stick")
+#: the valves a scenario may command: the arm's circuits and the swing (the 3D model's)
+VALVES = (*CIRCUITS, "swing")
 INTERPS = ("step", "linear", "smooth")
 _DEG = math.pi / 180.0
 
@@ -273,14 +275,46 @@ class Scenario:
     triggers: tuple[Trigger, ...]
     #: where the initial angles were written: logical key -> (key as written, line)
     written: Mapping[str, tuple[str, int | None]] = field(default_factory=dict)
+    #: the initial swing angle (rad, ``initial.swing`` / ``swing_deg``) and the slope across
+    #: the tracks (rad, ``cross_slope`` / ``cross_slope_deg``, > 0 the left track higher)
+    swing_angle: float = 0.0
+    cross_slope: float = 0.0
+
+    @property
+    def spatial(self) -> bool:
+        """True when the scenario needs the 3D model: it swings, or stands on a cross slope."""
+        return (self.swing_angle != 0.0 or self.cross_slope != 0.0 or "swing" in self.commands
+                or any("swing" in trig.commands for trig in self.triggers))
 
 
 # ----------------------------------------------------------------------------------------
 # Loading
 # ----------------------------------------------------------------------------------------
 _TOP_REQUIRED = ("duration", "initial")
-_TOP_OPTIONAL = ("name", "description", "machine", "slope", "slope_deg", "hydraulics",
-                 "commands", "arm", "payload", "triggers")
+_TOP_OPTIONAL = ("name", "description", "machine", "slope", "slope_deg", "cross_slope",
+                 "cross_slope_deg", "hydraulics", "commands", "arm", "payload", "triggers")
+
+
+def planar_only(scenario: Scenario, what: str) -> None:
+    """A ConfigError naming the key unless ``scenario`` is the planar model's (issue 20).
+
+    ``what``: who refuses it (the planar simulator, a node). A scenario that swings or stands
+    on a cross slope needs the 3D model (:mod:`loglo_ros.model.hybrid.spatial`), which
+    ``loglo-ros scenario run`` uses for it; the live nodes do not swing yet.
+    """
+    if not scenario.spatial:
+        return
+    if scenario.cross_slope:
+        key = "cross_slope"
+    elif scenario.swing_angle:
+        key = "initial.swing"
+    elif "swing" in scenario.commands:
+        key = "commands.swing"
+    else:
+        key = "triggers"
+    raise ConfigError(f"{what} runs the planar model; this scenario swings or stands on a "
+                      f"cross slope, which only the 3D model does (`loglo-ros scenario run` "
+                      f"runs it there)", file=scenario.file, key=key)
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -304,13 +338,16 @@ def scenario_from_mapping(data: Any, src: Source, *, base_dir: Path | None = Non
     machine_file = _machine_file(top, src, base_dir)
     duration = src.number(top, "", "duration", positive=True, maximum=3600.0)
     slope = _angle(top, src, "", "slope", default=0.0, limit=math.radians(45.0))
+    cross = _angle(top, src, "", "cross_slope", default=0.0, limit=math.radians(30.0))
     hydraulics = _boolean(top, src, "", "hydraulics", default=True)
 
     init = src.mapping(top["initial"], "initial")
     src.keys(init, "initial", optional=("boom_angle", "boom_angle_deg", "stick_angle",
-                                        "stick_angle_deg", "payload_mass"))
+                                        "stick_angle_deg", "swing", "swing_deg",
+                                        "payload_mass"))
     boom = _angle(init, src, "initial", "boom_angle", default=None, limit=math.pi)
     stick = _angle(init, src, "initial", "stick_angle", default=None, limit=math.pi)
+    swing = _angle(init, src, "initial", "swing", default=0.0, limit=math.pi)
     payload = src.number(init, "initial", "payload_mass", default=0.0, minimum=0.0,
                          maximum=1.0e5)
 
@@ -332,7 +369,8 @@ def scenario_from_mapping(data: Any, src: Source, *, base_dir: Path | None = Non
                     machine_file=machine_file, duration=duration, slope=slope,
                     hydraulics=hydraulics, boom_angle=boom, stick_angle=stick,
                     payload_mass=payload, commands=commands, arm=arm,
-                    payload_events=events, triggers=triggers, written=written)
+                    payload_events=events, triggers=triggers, written=written,
+                    swing_angle=swing, cross_slope=cross)
 
 
 def _machine_file(top: Mapping[str, Any], src: Source, base_dir: Path | None) -> Path:
@@ -384,8 +422,9 @@ def _schedules(data: Any, src: Source, key: str, *, kind: str) -> dict[str, Sche
     if data is None:
         return {}
     m = src.mapping(data, key)
-    src.keys(m, key, optional=CIRCUITS)
-    return {c: _schedule(m[c], src, f"{key}.{c}", kind=kind) for c in CIRCUITS if c in m}
+    names = VALVES if kind == "command" else CIRCUITS
+    src.keys(m, key, optional=names)
+    return {c: _schedule(m[c], src, f"{key}.{c}", kind=kind) for c in names if c in m}
 
 
 def _schedule(data: Any, src: Source, key: str, *, kind: str) -> Schedule:
@@ -545,6 +584,6 @@ def check_in_limits(value: float, lo: float, hi: float, *, src_file: str | None,
 
 __all__: Sequence[str] = (
     "CIRCUITS", "Condition", "MoveTo", "PayloadEvent", "Quintic", "SIGNALS", "Scenario",
-    "Schedule", "Trigger", "check_in_limits", "load_scenario", "quintic_move",
-    "scenario_from_mapping",
+    "Schedule", "Trigger", "VALVES", "check_in_limits", "load_scenario", "planar_only",
+    "quintic_move", "scenario_from_mapping",
 )

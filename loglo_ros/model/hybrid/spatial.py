@@ -436,17 +436,21 @@ class SpatialSimulator:
                 S: np.ndarray) -> tuple[float, np.ndarray, int, bool, bool]:
         if g.kind is GuardKind.TRIGGER and g.trigger is not None:
             return self._fire(g.trigger, te, ye, edge, locked)
-        if g.name == "swing_spool_closes":
-            return te, ye, edge, locked, False
-        if g.name == "swing_stops":
-            z = ye.copy()
+        if g.name in ("swing_spool_closes", "swing_spool_opens", "swing_stops"):
+            # the mode changes just past the crossing, where the guard has left zero, so the
+            # next segment sees the spool (or the rate) on the far side
+            tp, yp = just_past(g, te, sol, t_step, self.tol.past_event)
+            self.pieces[-1].t1 = tp
+            if g.name == "swing_spool_closes":
+                return tp, yp, edge, locked, False
+            if g.name == "swing_spool_opens":
+                self._record(tp, SWING_RELEASED, None, edge, edge, yp, "the swing spool opened")
+                return tp, yp, edge, False, False
+            z = yp.copy()
             z[R_SWING] = 0.0
-            self._record(te, SWING_BRAKED, None, edge, edge, ye, "the swing stopped, spool "
+            self._record(tp, SWING_BRAKED, None, edge, edge, yp, "the swing stopped, spool "
                          "closed: the brake holds")
-            return te, z, edge, True, False
-        if g.name == "swing_spool_opens":
-            self._record(te, SWING_RELEASED, None, edge, edge, ye, "the swing spool opened")
-            return te, ye, edge, False, False
+            return tp, z, edge, True, False
         if g.name == "swing_brake_slips":
             self._record(te, BRAKE_SLIP, None, edge, edge, ye, "the swing brake would have "
                          "to hold more than its capacity: outside the model")
@@ -502,22 +506,29 @@ class SpatialSimulator:
               ) -> tuple[float, np.ndarray, int, bool, bool]:
         tl = self.timeline
         tl.fire(trig, t)
+        swing = trig.commands.get("swing")
+        if swing is not None:
+            self.swing_command = swing.shifted(t)
+            tl.add_breaks(self.swing_command.breakpoints())
+            arm = {c: s for c, s in trig.commands.items() if c != "swing"}
+            trig = replace(trig, commands=arm)
         inp, detail = tl.trigger_inputs(trig, t, y)
+        if swing is not None:
+            detail += "; swing command"
         self._record(t, "trigger", None, edge, edge, y, detail)
         tl.inputs = inp
         new, z, stop = self._enter(t, y, edge, locked)
         return t, z, new, locked, stop
 
 
-def spatial_simulator(scenario: Scenario, machine: Machine, *, swing: float = 0.0,
-                      cross_slope: float = 0.0, swing_command: Schedule | None = None,
+def spatial_simulator(scenario: Scenario, machine: Machine, *,
                       tolerances: Tolerances | None = None) -> SpatialSimulator:
-    """A :class:`SpatialSimulator` with a planar scenario's initial state, schedules, events.
+    """A :class:`SpatialSimulator` with a scenario's initial state, schedules and events.
 
-    The scenario's slope, pose, payload, command schedules, timed payloads and triggers, as
-    :func:`~..runner.build_simulator` sets them on the planar simulator; ``swing`` (rad),
-    ``cross_slope`` (rad) and the swing's ``swing_command`` are the 3D model's own (the
-    planar scenario is the 3D one at swing 0, braked, on no cross slope).
+    The slope, pose, payload, command schedules, timed payloads and triggers, as
+    :func:`~..runner.build_simulator` sets them on the planar simulator, and the 3D model's
+    own: the initial swing, the cross slope and the swing's command (a planar scenario is the
+    3D one at swing 0, braked, on no cross slope).
     """
     if not scenario.hydraulics:
         raise ConfigError("the 3D model runs the hydraulic model only (hydraulics: true)",
@@ -526,13 +537,12 @@ def spatial_simulator(scenario: Scenario, machine: Machine, *, swing: float = 0.
         if trig.arm:
             raise ConfigError(f"trigger {trig.name!r}: joint moves are the kinematic mode's",
                               file=scenario.file, key="triggers")
-    sim = SpatialSimulator(machine, slope=scenario.slope, cross_slope=cross_slope, swing=swing,
-                           boom_angle=scenario.boom_angle, stick_angle=scenario.stick_angle,
-                           payload_mass=scenario.payload_mass, tolerances=tolerances)
+    sim = SpatialSimulator(machine, slope=scenario.slope, cross_slope=scenario.cross_slope,
+                           swing=scenario.swing_angle, boom_angle=scenario.boom_angle,
+                           stick_angle=scenario.stick_angle, payload_mass=scenario.payload_mass,
+                           tolerances=tolerances)
     for circuit, sched in scenario.commands.items():
         sim.set_command_schedule(circuit, sched)
-    if swing_command is not None:
-        sim.set_command_schedule("swing", swing_command)
     for ev in scenario.payload_events:
         sim.add_payload_event(ev.t, ev.mass)
     for trig in scenario.triggers:

@@ -23,7 +23,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from ...errors import ConfigError
-from ...model.scenario import CIRCUITS, Scenario, Schedule, Trigger
+from ...model.scenario import CIRCUITS, Scenario, Schedule, Trigger, planar_only
 
 
 @dataclass(frozen=True)
@@ -53,6 +53,7 @@ def check_playable(scenario: Scenario) -> None:
                           "trajectories (hydraulics: false), which only the offline runner "
                           "(loglo-ros scenario run) can play", file=scenario.file,
                           key="hydraulics")
+    planar_only(scenario, "the live simulator (sim_node)")
 
 
 @dataclass

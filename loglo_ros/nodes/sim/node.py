@@ -37,7 +37,7 @@ from ...errors import ConfigError
 from ...model.hybrid.records import SimState
 from ...model.hybrid.simulator import Simulator
 from ...model.params import Machine, load_machine
-from ...model.scenario import check_in_limits, load_scenario
+from ...model.scenario import check_in_limits, load_scenario, planar_only
 from ...paths import default_machine_file, scenario_file
 from ..common import topics as tp
 from ..common.diagnostics import StatusWrapper, Updater, to_msg
@@ -179,6 +179,7 @@ class SimNode(ros.Node):
     def _apply_scenario(self, name: str) -> str:
         """Take the initial state, slope and hydraulics from a scenario; its machine file."""
         sc = load_scenario(scenario_file(name))
+        planar_only(sc, "sim_node")
         self.start = scenario_start(sc)
         self.get_logger().info(f"initial state, slope and machine from scenario {sc.name!r} "
                                f"(overrides the initial_*, slope and hydraulics parameters)")
