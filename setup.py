@@ -139,6 +139,7 @@ setup(
         ("share/" + package_name + "/msg_config", _data("msg_config/*.yaml")),
         ("share/" + package_name + "/msg_config/machines", _data("msg_config/machines/*.yaml")),
         ("share/" + package_name + "/scenarios", _data("scenarios/*.yaml")),
+        ("share/" + package_name + "/scenarios/spatial", _data("scenarios/spatial/*.yaml")),
         ("share/" + package_name + "/scenarios/corpus",
          _data("scenarios/corpus/*.yaml") + _data("scenarios/corpus/*.json")),
         ("share/" + package_name + "/launch", _data("launch/*.py")),

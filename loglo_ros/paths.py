@@ -81,4 +81,9 @@ def scenario_file(name: str) -> Path:
     if p.is_file():
         return p
     stem = name if name.endswith(".yaml") else name + ".yaml"
-    return data_path("scenarios", stem)
+    planar = data_path("scenarios", stem)
+    if not planar.is_file():
+        spatial = data_path("scenarios", "spatial", stem)   # the 3D model's (issue 20)
+        if spatial.is_file():
+            return spatial
+    return planar

@@ -10,9 +10,14 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import TYPE_CHECKING
 
 from ..paths import data_path, scenario_file
 from .common import EXIT_OK, EXIT_USAGE, HANDLED, error, failure
+
+if TYPE_CHECKING:
+    from ..model.params import Machine
+    from ..model.scenario import Scenario
 
 
 def arguments(sc: argparse.ArgumentParser) -> None:
@@ -59,6 +64,8 @@ def _scenario_run(ns: argparse.Namespace) -> int:
     try:
         scenario = load_scenario(scenario_file(ns.file))
         machine = load_machine(ns.machine or scenario.machine_file)
+        if scenario.spatial:
+            return _spatial_run(ns, scenario, machine)
         progress = ns.progress or sys.stderr.isatty()
         if scenario.hydraulics:
             from ..model.warmup import warm_up
@@ -83,6 +90,31 @@ def _scenario_run(ns: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _spatial_run(ns: argparse.Namespace, scenario: Scenario, machine: Machine) -> int:
+    """A scenario that swings or stands on a cross slope: the 3D model (issue 20).
+
+    The offline monitor's columns are the planar monitor's and are not written here.
+    """
+    # the 3D model, when such a scenario runs (as the planar model's imports above)
+    from ..model.spatial_runner import run_spatial, write_spatial_outputs
+
+    try:
+        result = run_spatial(scenario, machine, rate=ns.rate)
+        written = write_spatial_outputs(result, ns.out, plots=not ns.no_plots)
+    except HANDLED as exc:
+        return failure(exc, writing=f"results to {ns.out}")
+    if not ns.quiet:
+        s = result.summary
+        tipped = ("tipped over the " + ", ".join(s["tip_edges"]) + f" edge(s), first at "
+                  f"{s['tip_onset_time_s']:.3f} s") if s["tipped"] else "never tipped"
+        end = f", ended: {s['end']} at {s['end_time_s']:.3f} s" if s["end"] else ""
+        print(f"{scenario.name} (3D): {tipped}{end}, peak pitch {s['peak_pitch_deg']:.2f} deg, "
+              f"peak roll {s['peak_roll_deg']:.2f} deg, {s['impacts']} impacts, final "
+              f"{s['final_mode']}")
+        print(f"wrote {len(written)} files to {ns.out}")
+    return EXIT_OK
+
+
 def _scenario_check(ns: argparse.Namespace) -> int:
     # as _scenario_run: the model when the check runs
     from ..model.params import load_machine
@@ -91,7 +123,13 @@ def _scenario_check(ns: argparse.Namespace) -> int:
 
     try:
         scenario = load_scenario(scenario_file(ns.file))
-        build_simulator(scenario, load_machine(scenario.machine_file))
+        if scenario.spatial:
+            # the 3D model, for a scenario that needs it
+            from ..model.hybrid.spatial import spatial_simulator
+
+            spatial_simulator(scenario, load_machine(scenario.machine_file))
+        else:
+            build_simulator(scenario, load_machine(scenario.machine_file))
     except HANDLED as exc:
         return failure(exc)
     print(f"{scenario.file}: ok ({scenario.name}, {scenario.duration:g} s)")
@@ -101,4 +139,6 @@ def _scenario_check(ns: argparse.Namespace) -> int:
 def _scenario_list() -> int:
     for p in sorted(data_path("scenarios").glob("*.yaml")):
         print(p.stem)
+    for p in sorted(data_path("scenarios", "spatial").glob("*.yaml")):
+        print(f"{p.stem} (3D)")
     return EXIT_OK

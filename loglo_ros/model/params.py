@@ -431,9 +431,13 @@ def _three_d(top: Mapping[str, Any], src: Source, d3: float, edges: Edges, base:
 
     mo = src.mapping(sw["motor"], "swing.motor")
     src.keys(mo, "swing.motor", required=_MOTOR_KEYS)
-    drive = SwingDrive(*(src.number(mo, "swing.motor", k, positive=True)
-                         for k in _MOTOR_KEYS[:5]), src.number(mo, "swing.motor", "leakage",
-                                                               minimum=0.0))
+    mk = "swing.motor"
+    drive = SwingDrive(src.number(mo, mk, "displacement", positive=True),
+                       src.number(mo, mk, "gear_ratio", positive=True),
+                       src.number(mo, mk, "brake_torque", positive=True),
+                       src.number(mo, mk, "efficiency", positive=True),
+                       src.number(mo, mk, "line_volume", positive=True),
+                       src.number(mo, mk, "leakage", minimum=0.0))
     if drive.efficiency > 1.0:
         raise src.error("swing.motor.efficiency", f"must be in (0, 1], got {drive.efficiency:g}")
 

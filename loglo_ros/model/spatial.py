@@ -183,8 +183,10 @@ def edge_index(name: str) -> int:
 
 
 def opposite_edge(edge: int) -> int:
-    """The edge index across the footprint from ``edge``: the one that lands (front <-> rear,
-    left <-> right)."""
+    """The edge index across the footprint from ``edge``: the one that lands.
+
+    Front and rear, left and right.
+    """
     if edge not in (0, 1, 2, 3):
         raise ValueError(f"edge must be an index 0..3, got {edge!r}")
     return (1, 0, 3, 2)[edge]
@@ -213,7 +215,7 @@ def _axis_rotation(ax: float, ay: float, az: float, angle: float) -> np.ndarray:
 
 
 @jit
-def _tensor(b: SpatialBody) -> np.ndarray:
+def _body_tensor(b: SpatialBody) -> np.ndarray:
     t = np.empty((3, 3))
     t[0, 0] = b.ixx
     t[0, 1] = b.ixy
@@ -233,7 +235,7 @@ def _place(out_c: np.ndarray, out_i: np.ndarray, out_m: np.ndarray, k: int, b: S
     """Body ``k``: its centre (world) and tensor (world axes) from its frame and joint point."""
     local = np.array([b.cx, b.cy, b.cz])
     out_c[k] = joint + rot @ local
-    out_i[k] = rot @ _tensor(b) @ rot.T
+    out_i[k] = rot @ _body_tensor(b) @ rot.T
     out_m[k] = b.m
 
 
@@ -407,7 +409,7 @@ def mechanical_energy(P: SpatialRec, hinge: int, q: np.ndarray, qd: np.ndarray) 
     pot = 0.0
     for i in range(mas.shape[0]):
         pot -= mas[i] * (g @ cen[i])
-    return 0.5 * (qd @ (d @ qd)) + pot
+    return float(0.5 * (qd @ (d @ qd)) + pot)
 
 
 @jit

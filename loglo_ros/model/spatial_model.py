@@ -51,6 +51,7 @@ __all__ = [
     "SpatialModel",
     "accelerations3",
     "guards3",
+    "joint_torques3",
     "n_guards3",
     "pack_segment3",
     "pack_spatial_model",
@@ -218,6 +219,14 @@ def _torques(t: float, y: np.ndarray, M: SpatialModel, S: np.ndarray
     dwa, dwb, dsw, tau_w, _ = motor_rates(M.supply, M.swing, y[R_SWING], y[SWING_S],
                                           y[SWING_PA], y[SWING_PB], uw)
     return dbi, dbo, dsb, tau4, dsi, dso, dss, tau5, dwa, dwb, dsw, tau_w
+
+
+@jit
+def joint_torques3(t: float, y: np.ndarray, M: SpatialModel, S: np.ndarray
+                   ) -> tuple[float, float, float]:
+    """(swing, boom, stick) joint torques (N m) of the three circuits at (t, y)."""
+    r = _torques(t, y, M, S)
+    return r[11], r[3], r[7]
 
 
 @jit

@@ -45,6 +45,9 @@ FUNCTION_LEVEL = {
     ("loglo_ros.capacity.payload", "loglo_ros.model.hybrid.simulator"),
     ("loglo_ros.model.hybrid.integrators", "scipy.integrate"),
     ("loglo_ros.model.hybrid.guards", "scipy.optimize"),
+    ("loglo_ros.model.hybrid.spatial", "scipy.integrate"),
+    ("loglo_ros.model.spatial_runner", "matplotlib"),
+    ("loglo_ros.model.spatial_runner", "matplotlib.pyplot"),
 }
 
 
@@ -154,7 +157,7 @@ def test_the_layers_import_only_downwards():
     compiled integrator does not import the phase machine."""
     users = {"compiled": ("hybrid",),
              "": ("compiled", "hybrid")}   # model/*.py: the equations and their records
-    top_users = {"predict", "runner", "plots", "warmup"}   # uses of the model
+    top_users = {"predict", "runner", "plots", "warmup", "spatial_runner"}   # uses of the model
     wrong = []
     for mod, deps in _deps().items():
         if not mod.startswith("loglo_ros.model."):

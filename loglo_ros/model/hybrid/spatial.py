@@ -48,11 +48,11 @@ from ..spatial_model import (
     BOOM_PI,
     BOOM_PO,
     BRAKE_HOLDS,
-    BRAKE_NONE,
     BRAKE_SPOOL_CLOSES,
     BRAKE_STOPS,
     HINGE,
     N_STATE3,
+    R_BOOM,
     R_HINGE,
     R_STICK,
     R_SWING,
@@ -63,7 +63,6 @@ from ..spatial_model import (
     SWING_PA,
     SWING_PB,
     SWING_S,
-    R_BOOM,
     SpatialModel,
     guards3,
     n_guards3,
@@ -114,11 +113,15 @@ class SpatialEvent:
 
 @dataclass
 class SpatialTrajectory:
-    """A 3D run sampled: times (s), the state rows (n, 17), the mode per sample, the events."""
+    """A 3D run sampled: times (s), the state rows (n, 17), the mode per sample, the events.
+
+    The mode: the edge index the base turns on, or -1 at rest; the swing braked or not.
+    """
 
     t: np.ndarray
     y: np.ndarray
     edge: list[int]
+    locked: list[bool]
     events: list[SpatialEvent] = field(default_factory=list)
 
     @property
@@ -153,6 +156,7 @@ class _Piece:
     t0: float
     t1: float
     edge: int
+    locked: bool
     sol: Callable[[float], np.ndarray] | None
     y0: np.ndarray
 
@@ -226,7 +230,7 @@ class SpatialSimulator:
         edge, y, stop = self._enter(t, y, edge)
         while t < t_end:
             if stop:
-                self.pieces.append(_Piece(t, t_end, edge, None, y.copy()))
+                self.pieces.append(_Piece(t, t_end, edge, locked, None, y.copy()))
                 return
             t, y, edge, locked, stop = self._segment(t, y, edge, locked, t_end)
 
@@ -234,6 +238,7 @@ class SpatialSimulator:
         """The run at ``times`` (s): states and modes (the last piece holding each time)."""
         ys = np.empty((len(times), N_STATE3))
         edges = []
+        locked = []
         j = 0
         for i, t in enumerate(times):
             while j + 1 < len(self.pieces) and self.pieces[j + 1].t0 <= t:
@@ -241,7 +246,9 @@ class SpatialSimulator:
             p = self.pieces[j]
             ys[i] = p.y(float(t))
             edges.append(p.edge)
-        return SpatialTrajectory(np.asarray(times, dtype=float), ys, edges, list(self.events))
+            locked.append(p.locked)
+        return SpatialTrajectory(np.asarray(times, dtype=float), ys, edges, locked,
+                                 list(self.events))
 
     # -- pieces of the machine ------------------------------------------------------------
     def _model(self, m_p: float) -> SpatialModel:
@@ -269,7 +276,7 @@ class SpatialSimulator:
             self._theta[key] = hit
         return hit
 
-    def _S(self, t: float, y: np.ndarray, edge: int, locked: bool) -> np.ndarray:
+    def _segment_array(self, t: float, y: np.ndarray, edge: int, locked: bool) -> np.ndarray:
         inp = self.timeline.inputs
         m = self._model(inp.payload_mass)
         boom = schedule_poly(inp.boom_command, t, t_ref=t)[1]   # type: ignore[arg-type]
@@ -332,10 +339,14 @@ class SpatialSimulator:
                       ("swing_brake_slips", +1, GuardKind.TRIGGER)]
         gs = [Guard(name, value(i), d, kind) for i, (name, d, kind) in enumerate(specs)]
         for trig in triggers:
-            gs.append(Guard(f"trigger:{trig.name}",
-                            lambda t, y, trig=trig: self._trigger_margin(trig, t, y, edge), +1,
+            gs.append(Guard(f"trigger:{trig.name}", self._margin_of(trig, edge), +1,
                             GuardKind.TRIGGER, trig))
         return gs
+
+    def _margin_of(self, trig: Trigger, edge: int) -> Callable[[float, np.ndarray], float]:
+        def fn(t: float, y: np.ndarray) -> float:
+            return self._trigger_margin(trig, t, y, edge)
+        return fn
 
     def _record(self, t: float, kind: str, edge: int | None, before: int, after: int,
                 y: np.ndarray, detail: str = "") -> None:
@@ -346,7 +357,7 @@ class SpatialSimulator:
 
     def _rest_moments(self, t: float, y: np.ndarray, locked: bool) -> np.ndarray:
         m = self._model(self.timeline.inputs.payload_mass)
-        S = self._S(t, y, NO_HINGE, locked)
+        S = self._segment_array(t, y, NO_HINGE, locked)
         g = np.empty(n_guards3(S))
         _guards(t, y, m, S, g)
         return g[:4]
@@ -391,7 +402,7 @@ class SpatialSimulator:
         t_bound = min(tl.segment_end(t), t_end)
         inp = tl.inputs
         m = self._model(inp.payload_mass)
-        S = self._S(t, y, edge, locked)
+        S = self._segment_array(t, y, edge, locked)
         triggers = tl.armed()
         guards = self._guards_of(S, m, triggers)
         g_old = self._guard_values(t, y, m, S, triggers)
@@ -423,10 +434,10 @@ class SpatialSimulator:
             hit = earliest_crossing(guards, g_old, g_new, t_old, t_new, sol, tol.event_xtol)
             if hit is not None:
                 te, i = hit
-                self.pieces.append(_Piece(t_old, te, edge, sol, np.zeros(0)))
+                self.pieces.append(_Piece(t_old, te, edge, locked, sol, np.zeros(0)))
                 return self._handle(guards[i], i, te, np.asarray(sol(te)), sol, t_new, edge,
                                     locked, S)
-            self.pieces.append(_Piece(t_old, t_new, edge, sol, np.zeros(0)))
+            self.pieces.append(_Piece(t_old, t_new, edge, locked, sol, np.zeros(0)))
             g_old = g_new
         y1 = solver.y.copy()
         return self._at_break(t_bound, y1, edge, locked)
