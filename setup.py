@@ -159,6 +159,9 @@ setup(
         "mcap>=1.1",
         "mcap-ros2-support>=0.5",
         "cyclonedds>=0.10.5",
+        # foxglove_node's WebSocket server (tested with 0.30.3; its subprotocol is
+        # foxglove.sdk.v1, README "Live in Foxglove")
+        "foxglove-sdk>=0.30.3,<0.31",
         *ROS_REQUIREMENTS,
     ],
     extras_require={
@@ -166,7 +169,9 @@ setup(
                  # test_capacity_sweep runs charts on a real dask scheduler and workers
                  "dask[distributed]>=2023.1",
                  # test_benchmarks_mujoco_peer checks the benchmarks' MuJoCo peer
-                 "mujoco>=3.1"],
+                 "mujoco>=3.1",
+                 # the Foxglove WebSocket client of test/nodes/foxglove and the benchmark
+                 "websockets>=12"],
         # benchmarks/mujoco_peer.py: the MuJoCo peer of the real-time benchmark (optional)
         "bench": ["mujoco>=3.1"],
         # loglo-ros chart / envelope --scheduler tcp://HOST:PORT (docs/capacity.md)
@@ -188,6 +193,7 @@ setup(
             "teleop_node = loglo_ros.nodes.teleop.node:main",
             "scenario_player = loglo_ros.nodes.player.node:main",
             "guard_node = loglo_ros.nodes.guard.node:main",
+            "foxglove_node = loglo_ros.nodes.foxglove.node:main",
         ],
     },
 )

@@ -2,7 +2,8 @@
 
 Starts ``sim_node``, ``monitor_node``, ``scenario_player`` (unless ``scenario:=''``),
 ``robot_state_publisher`` with ``urdf/loglo_loader.urdf`` (``use_rsp``) and RViz with
-``rviz/loglo.rviz`` (``use_rviz``). The scenario file also sets the simulator's and the
+``rviz/loglo.rviz`` (``use_rviz``), and ``foxglove_node`` (``foxglove``: the Foxglove app's
+live view, ws://127.0.0.1:8765). The scenario file also sets the simulator's and the
 monitor's initial conditions (machine file, slope, initial pose and payload), so the nodes
 and the scenario always agree.
 
@@ -43,6 +44,8 @@ ARGUMENTS: tuple[tuple[str, str, str], ...] = (
     ("use_rviz", "false", "start RViz with rviz/loglo.rviz"),
     ("guard", "false", "put guard_node between the operator (scenario_player; teleop remapped "
      "onto operator/*/valve_command) and the valves"),
+    ("foxglove", "false", "start foxglove_node: every topic live to the Foxglove app on "
+     "ws://127.0.0.1:8765 (msg_config/foxglove_node.yaml; no ROS needed on the viewer)"),
 )
 
 _TRUE = {"true", "1", "yes", "on"}
@@ -105,7 +108,8 @@ def scenario_overrides(scenario: str) -> tuple[str, dict[str, Any], dict[str, An
 
 def machine_actions(*, scenario: str, speed: float, namespace: str, frame_prefix: str,
                     origin_y: float, isolate_clock: bool, use_rsp: bool, use_rviz: bool,
-                    guard: bool = False, share: Path | None = None) -> list[Any]:
+                    guard: bool = False, foxglove: bool = False,
+                    share: Path | None = None) -> list[Any]:
     """The nodes of one machine (launch_ros ``Node`` actions), from parsed arguments."""
     share = paths.share_dir() if share is None else share
     sim_time = speed != 1.0
@@ -159,6 +163,12 @@ def machine_actions(*, scenario: str, speed: float, namespace: str, frame_prefix
                  parameters=[{"robot_description": urdf, "frame_prefix": frame_prefix,
                               "publish_frequency": rate, "use_sim_time": sim_time}],
                  remappings=remaps))
+    if foxglove:  # client valve commands (when enabled) go through the guard when it runs
+        actions.append(
+            Node(package=PACKAGE, executable="foxglove_node", name="foxglove_node",
+                 namespace=namespace, output="screen",
+                 parameters=[str(cfg / "foxglove_node.yaml"), {"via_guard": guard}],
+                 remappings=remaps))
     if use_rviz:
         actions.append(
             Node(package="rviz2", executable="rviz2", name="rviz2", namespace=namespace,
@@ -179,6 +189,7 @@ def parse_arguments(values: dict[str, str]) -> dict[str, Any]:
         "use_rsp": parse_bool("use_rsp", values["use_rsp"]),
         "use_rviz": parse_bool("use_rviz", values["use_rviz"]),
         "guard": parse_bool("guard", values.get("guard", "false")),
+        "foxglove": parse_bool("foxglove", values.get("foxglove", "false")),
     }
 
 

@@ -43,6 +43,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plain", action="store_true", help="plain output lines even on a TTY")
     p.add_argument("--guard", action="store_true",
                    help="put guard_node between the scenario player and the valves")
+    p.add_argument("--foxglove", action="store_true",
+                   help="serve every topic live to the Foxglove app (foxglove_node on "
+                        "ws://127.0.0.1:PORT; client publish off)")
+    p.add_argument("--foxglove-port", type=int, default=8765,
+                   help="foxglove_node's port with --foxglove (default 8765)")
     return p
 
 
@@ -53,8 +58,13 @@ def run(ns: argparse.Namespace) -> int:
         print(f"loglo-ros demo: error: --speed must be within [0.05, 50], got {ns.speed}",
               file=sys.stderr)
         return EXIT_USAGE
+    if not 1 <= ns.foxglove_port <= 65535:
+        print(f"loglo-ros demo: error: --foxglove-port must be within [1, 65535], got "
+              f"{ns.foxglove_port}", file=sys.stderr)
+        return EXIT_USAGE
     try:
-        pl = plan(ns.scenario, speed=ns.speed, rate=ns.rate, guard=ns.guard)
+        pl = plan(ns.scenario, speed=ns.speed, rate=ns.rate, guard=ns.guard,
+                  foxglove_port=ns.foxglove_port if ns.foxglove else None)
     except (ConfigError, FileNotFoundError) as exc:
         print(f"loglo-ros demo: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
@@ -71,6 +81,10 @@ def run(ns: argparse.Namespace) -> int:
     print("loglo-ros demo: preparing the compiled model (the first run in a new environment "
           "compiles it, about 15 s)", flush=True)
     print(f"loglo-ros demo: model ready in {warm_up():.1f} s", flush=True)
+    if pl.foxglove is not None:
+        print(f"loglo-ros demo: live view for Foxglove on ws://127.0.0.1:{ns.foxglove_port} "
+              f"(subprotocol foxglove.sdk.v1; open it as a Foxglove WebSocket connection)",
+              flush=True)
     ros.init(args=["loglo_demo"])
     rec = Recorder(keep_records=not ns.no_mcap)
     view = LiveView(tty=sys.stdout.isatty() and not ns.plain)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import socket
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -18,7 +19,8 @@ from .launcher import NodeProcess, launch_node, spin_until, stop_all
 
 @dataclass(frozen=True)
 class DemoPlan:
-    """The nodes' parameters for one demo run (``guard``: guard_node's, None: no guard)."""
+    """The nodes' parameters for one demo run (``guard``: guard_node's, None: no guard;
+    ``foxglove``: foxglove_node's, None: none)."""
 
     sim: dict[str, Any]
     monitor: dict[str, Any]
@@ -26,16 +28,19 @@ class DemoPlan:
     duration: float
     sim_time: bool
     guard: dict[str, Any] | None = None
+    foxglove: dict[str, Any] | None = None
 
 
 def plan(scenario_name: str, *, speed: float, rate: float = 100.0,
-         monitor: Mapping[str, Any] | None = None, guard: bool = False) -> DemoPlan:
+         monitor: Mapping[str, Any] | None = None, guard: bool = False,
+         foxglove_port: int | None = None) -> DemoPlan:
     """Parameters of sim_node, monitor_node and scenario_player for ``scenario_name``.
 
     The simulator takes the scenario's initial state and starts on the first command; off
     real time (``speed`` != 1) it publishes ``/clock`` and the others follow it.
     ``monitor`` overrides monitor_node parameters; ``guard`` adds guard_node's (the
-    scenario's machine, slope and payload).
+    scenario's machine, slope and payload); ``foxglove_port`` adds foxglove_node's (its
+    client publish off, its valve commands through the guard when one runs).
     """
     path = scenario_file(scenario_name)
     sc = load_scenario(path)
@@ -52,7 +57,18 @@ def plan(scenario_name: str, *, speed: float, rate: float = 100.0,
     grd = ({"machine_file": str(sc.machine_file), "slope": float(sc.slope),
             "initial_payload_mass": float(sc.payload_mass), "use_sim_time": sim_time}
            if guard else None)
-    return DemoPlan(sim, mon, player, sc.duration, sim_time, grd)
+    fox = (None if foxglove_port is None else
+           {"port": int(foxglove_port), "via_guard": guard})
+    return DemoPlan(sim, mon, player, sc.duration, sim_time, grd, fox)
+
+
+def port_open(port: int, host: str = "127.0.0.1") -> bool:
+    """True when ``host:port`` accepts a TCP connection now."""
+    try:
+        socket.create_connection((host, port), timeout=0.2).close()
+    except OSError:
+        return False
+    return True
 
 
 @dataclass(frozen=True)
@@ -90,6 +106,12 @@ def play(rec: Any, pl: DemoPlan, *, domain_id: int, log_dir: Path | None, timeou
         spin_until(rec, lambda: ("/model/phase" in rec.latest
                                  and "/tipover/state" in rec.latest), procs=procs,
                    timeout=60.0, what="the simulator and the monitor to come up")
+        if pl.foxglove is not None:  # the live view is up before the run starts
+            procs.append(launch_node("foxglove_node", params=pl.foxglove, domain_id=domain_id,
+                                     log_dir=log_dir))
+            port = int(pl.foxglove["port"])
+            spin_until(rec, lambda: port_open(port), procs=procs, timeout=60.0,
+                       what=f"foxglove_node to listen on port {port}")
         remaps: list[tuple[str, str]] = []
         if pl.guard is not None:  # the player becomes the operator; the guard drives
             procs.append(launch_node("guard_node", params=pl.guard, domain_id=domain_id,

@@ -127,6 +127,7 @@ RSP = "robot_state_publisher"
 RVIZ = "rviz2"
 GUARD = "guard_node"
 JOY_NODE = "joy_node"
+FOXGLOVE = "foxglove_node"
 
 TOPICS: tuple[Topic, ...] = (
     Topic(JOINT_STATES, "sensor_msgs/msg/JointState", QosKind.SENSOR, (SIM,),
@@ -144,9 +145,11 @@ TOPICS: tuple[Topic, ...] = (
           "world -> base_footprint from the simulator, the arm from robot_state_publisher"),
     Topic(CLOCK, "rosgraph_msgs/msg/Clock", QosKind.CLOCK, (SIM,), (MONITOR, PLAYER, RSP),
           "simulation time"),
-    Topic(BOOM_COMMAND, "std_msgs/msg/Float64", QosKind.COMMAND, (TELEOP, PLAYER, GUARD),
+    Topic(BOOM_COMMAND, "std_msgs/msg/Float64", QosKind.COMMAND,
+          (TELEOP, PLAYER, GUARD, FOXGLOVE),
           (SIM, MONITOR), "boom spool command in [-1, 1], > 0 raises the boom"),
-    Topic(STICK_COMMAND, "std_msgs/msg/Float64", QosKind.COMMAND, (TELEOP, PLAYER, GUARD),
+    Topic(STICK_COMMAND, "std_msgs/msg/Float64", QosKind.COMMAND,
+          (TELEOP, PLAYER, GUARD, FOXGLOVE),
           (SIM, MONITOR), "stick spool command in [-1, 1], > 0 moves the stick out"),
     Topic(PAYLOAD_MASS, "std_msgs/msg/Float64", QosKind.COMMAND, (TELEOP, PLAYER),
           (SIM, MONITOR, GUARD), "payload at the stick tip (kg); 0 drops it"),
@@ -194,10 +197,12 @@ TOPICS: tuple[Topic, ...] = (
     Topic(DIAGNOSTICS, "diagnostic_msgs/msg/DiagnosticArray", QosKind.COMMAND,
           (SIM, MONITOR, GUARD), (TELEOP,), "health: input rates, staleness, rejected inputs, "
           "margins, guard interventions; every status names its node (value `node`)"),
-    Topic(OPERATOR_BOOM_COMMAND, "std_msgs/msg/Float64", QosKind.COMMAND, (TELEOP, PLAYER),
+    Topic(OPERATOR_BOOM_COMMAND, "std_msgs/msg/Float64", QosKind.COMMAND,
+          (TELEOP, PLAYER, FOXGLOVE),
           (GUARD,), "the operator's boom command in [-1, 1] when guard_node is in the loop "
           "(teleop and player remapped onto it)"),
-    Topic(OPERATOR_STICK_COMMAND, "std_msgs/msg/Float64", QosKind.COMMAND, (TELEOP, PLAYER),
+    Topic(OPERATOR_STICK_COMMAND, "std_msgs/msg/Float64", QosKind.COMMAND,
+          (TELEOP, PLAYER, FOXGLOVE),
           (GUARD,), "the operator's stick command in [-1, 1] when guard_node is in the loop"),
     Topic(GUARD_SPEED_SCALING, "std_msgs/msg/Float64", QosKind.COMMAND, (GUARD,), (TELEOP,),
           "factor 0..1 the guard applies to the motions that lower the margin (1: free)"),
