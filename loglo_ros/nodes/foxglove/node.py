@@ -143,7 +143,9 @@ class FoxgloveNode(ros.Node):
     def _forward(self, channel: foxglove.Channel, latched: bool) -> Callable[..., None]:
         cid = channel.id()
 
-        def cb(data: Any, _info: Any) -> None:
+        # one argument: rclpy 7.1.6's EventsExecutor fails a raw subscription whose callback
+        # takes the message info too ("SystemError: null argument to internal routine")
+        def cb(data: Any) -> None:
             raw = bytes(data)
             if latched:
                 self.last[cid] = raw

@@ -1,0 +1,254 @@
+"""foxglove_node live, against a Foxglove WebSocket client we did not write the protocol of.
+
+Two foxglove_nodes (client publish off, the default; and on) and a sim_node run as child
+processes on a domain of this test's own, beside an in-process recorder. The client is
+``websockets`` speaking the published protocol (test/foxglove_ws.py).
+"""
+
+import time
+
+import pytest
+from domains import domain_for
+from foxglove_ws import LEGACY_SUBPROTOCOL, SUBPROTOCOL, FoxgloveClient, free_port, wait_for_port
+from mcap.reader import make_reader
+from mcap.records import Schema
+from mcap_ros2.decoder import DecoderFactory
+
+from loglo_ros import ros
+from loglo_ros.demo.launcher import launch_node, stop_all
+from loglo_ros.demo.mcap import write_mcap
+from loglo_ros.demo.recorder import Record, Recorder
+from loglo_ros.nodes.common import topics as tp
+from loglo_ros.nodes.common.msgdef import ros2msg_definition
+from loglo_ros.nodes.foxglove.bridge import served_topics
+
+BOOM = 1  # index of the boom joint in JointState.position
+
+
+class Bridges:
+    """The running nodes, the recorder and the two ports."""
+
+    def __init__(self, rec, procs, off, on):
+        self.rec, self.procs, self.off, self.on = rec, procs, off, on
+
+    def spin(self, seconds, client=None):
+        """Spin the recorder (and read the client) for ``seconds``."""
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            for _ in range(50):  # one callback a call on rclpy; the recorder has 37 topics
+                ros.spin_once(self.rec, timeout_sec=0.001)
+            if client is not None:
+                client.pump(0.005)
+
+    def boom(self):
+        """The boom angle (rad) of the newest joint state."""
+        return self.rec.values("/joint_states").v[-1][0][BOOM]
+
+    def alive(self):
+        return all(p.alive() for p in self.procs)
+
+
+@pytest.fixture(scope="module")
+def bridges(tmp_path_factory):
+    logs = tmp_path_factory.mktemp("foxglove_logs")
+    with domain_for("foxglove_node") as domain:
+        ros.init(args=[], domain_id=domain)
+        rec = Recorder(keep_records=True)
+        off, on = free_port(), free_port()
+        procs = []
+        try:
+            procs.append(launch_node("foxglove_node", params={"port": off}, domain_id=domain,
+                                     log_dir=logs, log_name="foxglove_off"))
+            procs.append(launch_node("foxglove_node", params={"port": on,
+                                                              "client_publish": True},
+                                     remaps=[("__node", "foxglove_publish")],
+                                     domain_id=domain, log_dir=logs, log_name="foxglove_on"))
+            procs.append(launch_node("sim_node", domain_id=domain, log_dir=logs))
+            for port, p in ((off, procs[0]), (on, procs[1])):
+                wait_for_port(port, 60.0, p.alive)
+            b = Bridges(rec, procs, off, on)
+            deadline = time.monotonic() + 120.0  # the simulator may compile the model first
+            while not rec.values("/joint_states").t:
+                assert time.monotonic() < deadline, procs[2].log()[-2000:]
+                assert b.alive(), [p.log()[-1000:] for p in procs]
+                b.spin(0.1)
+            yield b
+        finally:
+            stop_all(procs)
+            rec.destroy_node()
+            ros.try_shutdown()
+
+
+def _client(port):
+    return FoxgloveClient(f"ws://127.0.0.1:{port}")
+
+
+def _advertised(client):
+    want = len(served_topics(ros.MISSING_OPTIONAL))
+    client.pump_until(lambda: len(client.channels) >= want, 10.0, "advertisement")
+    return client.by_topic()
+
+
+def test_every_topic_is_advertised_with_the_mcap_schema(bridges, tmp_path):
+    c = _client(bridges.off)
+    try:
+        assert c.subprotocol == SUBPROTOCOL
+        channels = _advertised(c)
+        assert "clientPublish" not in c.server_info["capabilities"]
+        served = served_topics(ros.MISSING_OPTIONAL)
+        assert set(channels) == {bridges.rec.resolve_topic_name(s.name) for s in served}
+        for s in served:
+            ch = channels[bridges.rec.resolve_topic_name(s.name)]
+            assert (ch["encoding"], ch["schemaEncoding"], ch["schemaName"]) == (
+                "cdr", "ros2msg", s.type)
+            assert ch["schema"] == ros2msg_definition(s.type)
+        # the very text the demo's MCAP file carries for that type
+        data = next(r.data for r in bridges.rec.records if r.topic == "/joint_states")
+        write_mcap(tmp_path / "one.mcap",
+                   [Record("/joint_states", "sensor_msgs/msg/JointState", 1, data)])
+        with open(tmp_path / "one.mcap", "rb") as f:
+            schema = next(iter(make_reader(f).get_summary().schemas.values()))
+        assert channels["/joint_states"]["schema"] == schema.data.decode()
+    finally:
+        c.close()
+
+
+def test_messages_are_the_bytes_dds_carried_and_decode_with_the_schema(bridges):
+    c = _client(bridges.off)
+    try:
+        channels = _advertised(c)
+        js = c.subscribe(channels["/joint_states"]["id"])
+        edge = c.subscribe(channels["/tipover/predicted/edge"]["id"])
+        bridges.spin(0.5, c)
+        pub = bridges.rec.create_publisher(ros.std_msgs.msg.String, tp.PREDICTED_EDGE,
+                                           tp.qos_for(ros, tp.PREDICTED_EDGE))
+        deadline = time.monotonic() + 10.0  # until the bridge hears this publisher
+        while not c.received(edge):
+            assert time.monotonic() < deadline, "the bridge never heard the publisher"
+            pub.publish(ros.std_msgs.msg.String(data="warm-up"))
+            bridges.spin(0.1, c)
+        c.messages.clear()
+        for word in ("front", "rear", "none"):
+            pub.publish(ros.std_msgs.msg.String(data=word))
+            bridges.spin(0.1, c)
+        try:
+            c.pump_until(lambda: len(c.received(edge)) >= 3 and len(c.received(js)) >= 20,
+                         10.0, "messages")
+        except TimeoutError as exc:
+            raise AssertionError(f"{len(c.received(edge))} edges, {len(c.received(js))} joint "
+                                 f"states: {c.received(edge)}") from exc
+        # what another process receives: the CDR bytes with the RTPS payload's padding to 4
+        # (the in-process path and ros.serialize stop at the message's last byte)
+        wire = [data + bytes(-len(data) % 4) for data in (
+            ros.serialize(ros.std_msgs.msg.String(data=w)) for w in ("front", "rear", "none"))]
+        assert c.received(edge) == wire
+        ch = channels["/joint_states"]
+        decode = DecoderFactory().decoder_for("cdr", Schema(
+            id=1, name=ch["schemaName"], encoding="ros2msg", data=ch["schema"].encode()))
+        for data in c.received(js)[-5:]:
+            msg = decode(data)
+            assert list(msg.name) == list(tp.JOINT_NAMES)
+            assert len(msg.position) == 3
+        bridges.rec.destroy_publisher(pub)
+    finally:
+        c.close()
+
+
+def test_unsubscribe_stops_the_stream_and_a_new_connection_starts_over(bridges):
+    c = _client(bridges.off)
+    try:
+        channels = _advertised(c)
+        sub = c.subscribe(channels["/joint_states"]["id"])
+        c.pump_until(lambda: len(c.received(sub)) >= 10, 10.0, "joint states")
+        c.unsubscribe(sub)
+        c.pump(0.5)  # what was under way
+        before = len(c.received(sub))
+        c.pump(1.0)
+        assert len(c.received(sub)) == before
+    finally:
+        c.close()
+    again = _client(bridges.off)
+    try:
+        channels = _advertised(again)
+        urdf = again.subscribe(channels["/robot_description"]["id"])
+        phase = again.subscribe(channels["/model/phase"]["id"])
+        again.pump_until(lambda: again.received(urdf) and again.received(phase), 10.0,
+                         "the latched URDF and phase")
+        String = ros.std_msgs.msg.String
+        assert "<robot" in ros.deserialize(again.received(urdf)[0], String).data
+        assert ros.deserialize(again.received(phase)[-1], String).data == "stable"
+    finally:
+        again.close()
+
+
+def test_a_client_offering_only_the_legacy_subprotocol_is_refused_with_400(bridges):
+    from websockets.exceptions import InvalidStatus
+
+    with pytest.raises(InvalidStatus) as err:
+        FoxgloveClient(f"ws://127.0.0.1:{bridges.off}", subprotocols=(LEGACY_SUBPROTOCOL,))
+    assert err.value.response.status_code == 400
+    # both offered (what newer apps send): the server picks its own
+    both = FoxgloveClient(f"ws://127.0.0.1:{bridges.off}",
+                          subprotocols=(LEGACY_SUBPROTOCOL, SUBPROTOCOL))
+    assert both.subprotocol == SUBPROTOCOL
+    both.close()
+
+
+def _press(bridges, client, channel, data, seconds):
+    """Send ``data`` on ``channel`` at 20 Hz for ``seconds`` while spinning."""
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        client.publish(channel, data)
+        bridges.spin(0.05, client)
+
+
+def test_by_default_a_publish_is_refused_and_the_boom_does_not_move(bridges):
+    c = _client(bridges.off)
+    try:
+        _advertised(c)
+        commands = bridges.rec.counts.get("/boom/valve_command", 0)
+        start = bridges.boom()
+        c.advertise(1, "/boom/valve_command")
+        c.pump_until(lambda: c.statuses, 5.0, "a status")
+        assert c.statuses[0]["level"] == 2 and "clientPublish" in c.statuses[0]["message"]
+        _press(bridges, c, 1, ros.serialize(ros.std_msgs.msg.Float64(data=1.0)), 1.5)
+        assert bridges.rec.counts.get("/boom/valve_command", 0) == commands
+        assert abs(bridges.boom() - start) < 1e-3
+        assert bridges.alive()
+    finally:
+        c.close()
+
+
+def test_when_enabled_a_valve_command_moves_the_boom_and_anything_else_is_refused(bridges):
+    c = _client(bridges.on)
+    try:
+        _advertised(c)
+        assert "clientPublish" in c.server_info["capabilities"]
+        c.advertise(7, "/payload_mass")
+        c.pump_until(lambda: any("/payload_mass" in s["message"] for s in c.statuses), 5.0,
+                     "the refusal of /payload_mass")
+        refusal = next(s for s in c.statuses if "/payload_mass" in s["message"])
+        assert refusal["level"] == 2 and "/boom/valve_command" in refusal["message"]
+        c.publish(7, ros.serialize(ros.std_msgs.msg.Float64(data=9000.0)))
+        c.advertise(1, "/boom/valve_command")
+        start = bridges.boom()
+        _press(bridges, c, 1, ros.serialize(ros.std_msgs.msg.Float64(data=1.0)), 2.0)
+        assert bridges.boom() - start > 0.01, (start, bridges.boom())
+        sent = [ros.deserialize(r.data, ros.std_msgs.msg.Float64).data
+                for r in bridges.rec.records if r.topic == "/boom/valve_command"]
+        assert sent and set(sent) == {1.0}
+        assert not [r for r in bridges.rec.records if r.topic == "/payload_mass"]
+        # bad bytes and a value out of range: refused with the reason, the node runs on
+        c.statuses.clear()
+        c.publish(1, b"\x00")
+        c.publish(1, ros.serialize(ros.std_msgs.msg.Float64(data=5.0)))
+        c.pump_until(lambda: len(c.statuses) >= 2, 5.0, "two refusals")
+        words = " ".join(s["message"] for s in c.statuses)
+        assert "not a valve command" in words and "5.0 refused" in words
+        _press(bridges, c, 1, ros.serialize(ros.std_msgs.msg.Float64(data=0.0)), 0.3)
+        assert bridges.alive()
+        log = bridges.procs[1].log()
+        assert "boom command +1.000 -> /boom/valve_command" in log
+        assert log.count("boom command +1.000") >= len([v for v in sent if v == 1.0])
+    finally:
+        c.close()
