@@ -17,6 +17,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
+from websockets.exceptions import ConnectionClosed
 from websockets.sync.client import connect
 
 SUBPROTOCOL = "foxglove.sdk.v1"
@@ -56,9 +57,11 @@ class FoxgloveClient:
     messages: list[tuple[int, int, bytes]] = field(default_factory=list)  # (sub, time, data)
 
     def __post_init__(self) -> None:
+        # entered as a context manager (websockets >= 17.1 warns otherwise), left by close()
         self.ws = connect(self.url, subprotocols=list(self.subprotocols), open_timeout=10,
-                          max_size=None)
+                          max_size=None).__enter__()
         self._next_sub = 1
+        self.closed = False
 
     @property
     def subprotocol(self) -> str | None:
@@ -76,7 +79,7 @@ class FoxgloveClient:
     def pump(self, seconds: float) -> None:
         """Read what arrives for ``seconds``."""
         end = time.monotonic() + seconds
-        while True:
+        while not self.closed:
             left = end - time.monotonic()
             if left <= 0:
                 return
@@ -84,14 +87,19 @@ class FoxgloveClient:
                 frame = self.ws.recv(timeout=left)
             except TimeoutError:
                 return
+            except ConnectionClosed:  # the server went away: what came before is kept
+                self.closed = True
+                return
             self._handle(frame)
 
     def pump_until(self, cond: Any, timeout: float, what: str) -> None:
         """Read until ``cond()`` holds; TimeoutError naming ``what`` otherwise."""
         end = time.monotonic() + timeout
         while not cond():
-            if time.monotonic() > end:
-                raise TimeoutError(f"no {what} within {timeout:g} s")
+            if time.monotonic() > end or self.closed:
+                raise TimeoutError(f"no {what} within {timeout:g} s"
+                                   + (" (the server closed the connection)" if self.closed
+                                      else ""))
             self.pump(0.05)
 
     def _handle(self, frame: str | bytes) -> None:
