@@ -39,6 +39,7 @@ PARTS: tuple[tuple[str, str, tuple[str, ...]], ...] = (
     ("guard", "nodes/guard", ("loglo_ros.nodes.guard",)),
     ("player", "nodes/player", ("loglo_ros.nodes.player",)),
     ("teleop", "nodes/teleop", ("loglo_ros.nodes.teleop",)),
+    ("foxglove", "nodes/foxglove", ("loglo_ros.nodes.foxglove",)),
     ("common", "nodes/common", ("loglo_ros.nodes.common",)),
     ("catalog", "nodes/catalog.py", ("loglo_ros.nodes.catalog",)),
     ("nodes", "nodes/__init__ (rooms)", ("loglo_ros.nodes",)),
