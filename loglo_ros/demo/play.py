@@ -19,8 +19,10 @@ from .launcher import NodeProcess, launch_node, spin_until, stop_all
 
 @dataclass(frozen=True)
 class DemoPlan:
-    """The nodes' parameters for one demo run (``guard``: guard_node's, None: no guard;
-    ``foxglove``: foxglove_node's, None: none)."""
+    """The nodes' parameters for one demo run.
+
+    ``guard``: guard_node's (None: no guard); ``foxglove``: foxglove_node's (None: none).
+    """
 
     sim: dict[str, Any]
     monitor: dict[str, Any]

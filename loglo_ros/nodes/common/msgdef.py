@@ -20,7 +20,7 @@ def _typestore() -> Any:
     return get_typestore(Stores.ROS2_JAZZY)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def ros2msg_definition(typename: str) -> str:
     """The ``ros2msg`` schema text of ``pkg/msg/Type`` (rosbags names an unknown type)."""
     text, _ = _typestore().generate_msgdef(typename, ros_version=2)

@@ -30,7 +30,7 @@ from collections.abc import Callable
 from typing import Any
 
 import foxglove
-from foxglove.websocket import Capability, ChannelView, Client, ClientChannel
+from foxglove.websocket import Capability, ChannelView, Client, ClientChannel, ServerListener
 
 from loglo_ros import ros
 from loglo_ros.nodes.common import topics as tp
@@ -46,7 +46,7 @@ NODE_NAME = "foxglove_node"
 DRAIN_PERIOD = 0.02
 
 
-class Listener:
+class Listener(ServerListener):
     """foxglove-sdk's server listener: queues what clients do for the node's timer.
 
     Called on the SDK's threads; nothing here touches ROS, and nothing raises (a bad client
