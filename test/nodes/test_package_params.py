@@ -20,7 +20,8 @@ from loglo_ros.nodes.common.schema import When
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG = ROOT / "msg_config"
 NODES = ROOT / "loglo_ros" / "nodes"
-NODE_FILES = ("sim_node", "monitor_node", "teleop_node", "scenario_player", "guard_node")
+NODE_FILES = ("sim_node", "monitor_node", "teleop_node", "scenario_player", "guard_node",
+              "foxglove_node")
 SCHEMAS = {s.node: s for s in ALL_SCHEMAS}
 
 
@@ -107,7 +108,8 @@ def _live(node, request):
     import importlib
 
     cls = {"sim_node": "SimNode", "monitor_node": "MonitorNode", "teleop_node": "TeleopNode",
-           "scenario_player": "ScenarioPlayer", "guard_node": "GuardNode"}[node]
+           "scenario_player": "ScenarioPlayer", "guard_node": "GuardNode",
+           "foxglove_node": "FoxgloveNode"}[node]
     return ros, getattr(importlib.import_module(node_module(node)), cls)()
 
 

@@ -16,7 +16,7 @@ from loglo_ros.nodes.common import topics
 
 ROOT = Path(__file__).resolve().parents[2]
 NODES = ROOT / "loglo_ros" / "nodes"
-EXECUTABLES = ("sim_node", "monitor_node", "teleop_node", "scenario_player")
+EXECUTABLES = ("sim_node", "monitor_node", "teleop_node", "scenario_player", "foxglove_node")
 MESSAGE_PACKAGES = ("std_msgs", "sensor_msgs", "geometry_msgs", "diagnostic_msgs", "tf2_msgs",
                     "visualization_msgs", "rosgraph_msgs", "builtin_interfaces")
 

@@ -40,7 +40,7 @@ def test_topic_table_equals_the_topics_module():
 
 
 @pytest.mark.parametrize("node", ["sim_node", "monitor_node", "teleop_node", "scenario_player",
-                                  "guard_node"])
+                                  "guard_node", "foxglove_node"])
 def test_parameter_table_equals_the_params_file(node):
     params = yaml.safe_load((ROOT / "msg_config" / f"{node}.yaml").read_text())["/**"][
         "ros__parameters"]
