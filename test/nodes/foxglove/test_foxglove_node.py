@@ -1,8 +1,10 @@
-"""foxglove_node live, against a Foxglove WebSocket client we did not write the protocol of.
+"""foxglove_node live, against Foxglove WebSocket clients we did not write.
 
 Two foxglove_nodes (client publish off, the default; and on) and a sim_node run as child
-processes on a domain of this test's own, beside an in-process recorder. The client is
-``websockets`` speaking the published protocol (test/foxglove_ws.py).
+processes on a domain of this test's own, beside an in-process recorder. The clients:
+``websockets`` speaking the published protocol (test/foxglove_ws.py), and Foxglove's own
+``@foxglove/ws-protocol`` 0.8.0 from npm under node (installed by the test into
+``~/.cache/loglo_ros/``; skipped with the reason where node, npm or the registry are missing).
 """
 
 import time
@@ -252,3 +254,130 @@ def test_when_enabled_a_valve_command_moves_the_boom_and_anything_else_is_refuse
         assert log.count("boom command +1.000") >= len([v for v in sent if v == 1.0])
     finally:
         c.close()
+
+
+# -- Foxglove's own JS client, @foxglove/ws-protocol 0.8.0 (npm) --------------------------------
+#: What the test installs (into a cache directory of its own, once per machine).
+JS_PACKAGE = {"name": "loglo-ros-foxglove-client-test", "private": True,
+              "dependencies": {"@foxglove/ws-protocol": "0.8.0", "ws": "8.18.0"}}
+#: A headless FoxgloveClient over the `ws` package: one JSON line per event.
+JS_CLIENT = r"""
+const { FoxgloveClient } = require("@foxglove/ws-protocol");
+const WebSocket = require("ws");
+const [url, mode, want] = process.argv.slice(2);
+const say = (o) => process.stdout.write(JSON.stringify(o) + "\n");
+// as shipped the client offers only its SUPPORTED_SUBPROTOCOL; since 0.7.5 it does not check
+// what the socket negotiated, so a socket offering foxglove.sdk.v1 can carry it
+const protocols = mode === "legacy" ? [FoxgloveClient.SUPPORTED_SUBPROTOCOL] : ["foxglove.sdk.v1"];
+const client = new FoxgloveClient({ ws: new WebSocket(url, protocols) });
+const channels = new Map();
+const subs = new Map();
+let jsSub = null, jsAfter = 0, urdf = 0, js = 0, done = false;
+setTimeout(() => { say({ event: "timeout" }); process.exit(3); }, 20000);
+client.on("error", (e) => { say({ event: "error", message: String(e && e.message || e) });
+  if (mode === "legacy") process.exit(0); });
+client.on("serverInfo", (i) => say({ event: "serverInfo", capabilities: i.capabilities }));
+client.on("status", (s) => say({ event: "status", level: s.level, message: s.message }));
+client.on("advertise", (list) => {
+  for (const c of list) channels.set(c.topic, c);
+  if (channels.size < Number(want) || subs.size) return;
+  say({ event: "channels", channels: [...channels.values()] });
+  subs.set(client.subscribe(channels.get("/robot_description").id), "/robot_description");
+  jsSub = client.subscribe(channels.get("/joint_states").id);
+  subs.set(jsSub, "/joint_states");
+  client.advertise({ topic: "/boom/valve_command", encoding: "cdr",
+                     schemaName: "std_msgs/msg/Float64" });
+});
+client.on("message", (m) => {
+  const topic = subs.get(m.subscriptionId);
+  if (done) { if (topic === "/joint_states") jsAfter++; return; }
+  const data = Buffer.from(m.data.buffer, m.data.byteOffset, m.data.byteLength);
+  if (topic === "/robot_description") urdf++;
+  if (topic === "/joint_states") js++;
+  if (urdf <= 1 && (topic === "/robot_description" || js <= 3))
+    say({ event: "message", topic, data: data.toString("base64") });
+  if (urdf >= 1 && js >= 20 && !done) {
+    done = true;
+    client.unsubscribe(jsSub);
+    setTimeout(() => { jsAfter = 0; setTimeout(() => {
+      say({ event: "unsubscribed", received_after: jsAfter }); client.close(); process.exit(0);
+    }, 1000); }, 500);
+  }
+});
+"""
+
+
+@pytest.fixture(scope="module")
+def ws_protocol_js():
+    """Where @foxglove/ws-protocol 0.8.0 is installed (npm, once, into a cache directory)."""
+    import json
+    import os
+    import shutil
+    import subprocess
+    from pathlib import Path
+
+    node, npm = shutil.which("node"), shutil.which("npm")
+    if node is None or npm is None:
+        pytest.skip("node and npm are not on PATH (Foxglove's JS client needs them)")
+    cache = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "loglo_ros" / (
+        "foxglove-ws-protocol-0.8.0")
+    cache.mkdir(parents=True, exist_ok=True)
+    (cache / "package.json").write_text(json.dumps(JS_PACKAGE, indent=2) + "\n")
+    (cache / "client.js").write_text(JS_CLIENT)
+    installed = cache / "node_modules" / "@foxglove" / "ws-protocol" / "package.json"
+    if not installed.exists() or json.loads(installed.read_text())["version"] != "0.8.0":
+        proc = subprocess.run([npm, "install", "--no-audit", "--no-fund", "--loglevel=error"],
+                              cwd=cache, capture_output=True, text=True, timeout=300)
+        if proc.returncode != 0:
+            pytest.skip(f"npm install of @foxglove/ws-protocol 0.8.0 failed (offline?): "
+                        f"{proc.stderr[-500:]}")
+    return node, cache
+
+
+def _run_js(ws_protocol_js, port, mode, want):
+    import json
+    import subprocess
+
+    node, cache = ws_protocol_js
+    proc = subprocess.run([node, "client.js", f"ws://127.0.0.1:{port}", mode, str(want)],
+                          cwd=cache, capture_output=True, text=True, timeout=60)
+    events = [json.loads(line) for line in proc.stdout.splitlines() if line.startswith("{")]
+    return proc, events
+
+
+def test_foxglove_ws_protocol_as_shipped_is_refused_with_400(bridges, ws_protocol_js):
+    proc, events = _run_js(ws_protocol_js, bridges.off, "legacy", 0)
+    errors = [e["message"] for e in events if e["event"] == "error"]
+    assert proc.returncode == 0 and errors, (proc.stdout, proc.stderr)
+    assert "400" in errors[0]
+
+
+def test_foxglove_ws_protocol_on_an_sdk_v1_socket_reads_decodes_and_is_refused_a_publish(
+        bridges, ws_protocol_js):
+    import base64
+
+    served = served_topics(ros.MISSING_OPTIONAL)
+    proc, events = _run_js(ws_protocol_js, bridges.off, "sdk", len(served))
+    assert proc.returncode == 0, (proc.stdout[-2000:], proc.stderr[-2000:])
+    (info,) = [e for e in events if e["event"] == "serverInfo"]
+    assert "clientPublish" not in info["capabilities"]
+    (listed,) = [e["channels"] for e in events if e["event"] == "channels"]
+    by_topic = {c["topic"]: c for c in listed}
+    for s in served:
+        ch = by_topic[bridges.rec.resolve_topic_name(s.name)]
+        assert (ch["encoding"], ch["schemaEncoding"], ch["schemaName"], ch["schema"]) == (
+            "cdr", "ros2msg", s.type, ros2msg_definition(s.type))
+    got = {}
+    for e in events:
+        if e["event"] == "message":
+            got.setdefault(e["topic"], []).append(base64.b64decode(e["data"]))
+    String = ros.std_msgs.msg.String
+    assert "<robot" in ros.deserialize(got["/robot_description"][0], String).data
+    ch = by_topic["/joint_states"]
+    decode = DecoderFactory().decoder_for("cdr", Schema(
+        id=1, name=ch["schemaName"], encoding="ros2msg", data=ch["schema"].encode()))
+    assert all(list(decode(d).name) == list(tp.JOINT_NAMES) for d in got["/joint_states"])
+    statuses = [e for e in events if e["event"] == "status"]
+    assert statuses and statuses[0]["level"] == 2 and "clientPublish" in statuses[0]["message"]
+    (after,) = [e for e in events if e["event"] == "unsubscribed"]
+    assert after["received_after"] == 0
