@@ -115,6 +115,20 @@ def test_every_topic_is_advertised_with_the_mcap_schema(bridges, tmp_path):
         c.close()
 
 
+def test_every_topic_the_shipped_layout_reads_is_served_under_that_name(bridges):
+    import re
+    from pathlib import Path
+
+    layout = (Path(__file__).resolve().parents[3] / "foxglove" / "loglo_monitor.json").read_text()
+    paths = set(re.findall(r'"(/[A-Za-z_/]+)', layout))  # topic or topic.field paths
+    assert {"/joint_states", "/tipover/warning", "/boom/valve_command"} <= paths
+    c = _client(bridges.off)
+    try:
+        assert paths <= set(_advertised(c))
+    finally:
+        c.close()
+
+
 def test_messages_are_the_bytes_dds_carried_and_decode_with_the_schema(bridges):
     c = _client(bridges.off)
     try:
