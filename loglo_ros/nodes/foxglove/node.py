@@ -128,11 +128,16 @@ class FoxgloveNode(ros.Node):
                                                                tp.qos_for(ros, name))
         self.events: queue.SimpleQueue[tuple[Any, ...]] = queue.SimpleQueue()
         self.listener = Listener(self.policy, self.events)
-        self.server = foxglove.start_server(
-            name="loglo_ros foxglove_node", host=str(self.params.host),
-            port=int(self.params.port), context=self.fox_context, server_listener=self.listener,
-            capabilities=[Capability.ClientPublish] if self.client_publish else [],
-            supported_encodings=["cdr"] if self.client_publish else None)
+        try:
+            self.server = foxglove.start_server(
+                name="loglo_ros foxglove_node", host=str(self.params.host),
+                port=int(self.params.port), context=self.fox_context,
+                server_listener=self.listener,
+                capabilities=[Capability.ClientPublish] if self.client_publish else [],
+                supported_encodings=["cdr"] if self.client_publish else None)
+        except Exception as exc:  # noqa: BLE001 - the SDK's error, said with where
+            raise RuntimeError(f"cannot serve on host {self.params.host!r} port "
+                               f"{self.params.port} (parameters host, port): {exc}") from None
         self.create_timer(DRAIN_PERIOD, self.drain)
         self.get_logger().info(
             f"serving {len(self.channels)} channels on ws://{self.params.host}:"

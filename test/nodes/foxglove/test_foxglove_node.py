@@ -7,14 +7,23 @@ processes on a domain of this test's own, beside an in-process recorder. The cli
 ``~/.cache/loglo_ros/``; skipped with the reason where node, npm or the registry are missing).
 """
 
+import base64
+import json
+import os
+import re
+import shutil
+import socket
+import subprocess
 import time
+from pathlib import Path
 
 import pytest
-from domains import domain_for
+from domains import domain_for, held_domain
 from foxglove_ws import LEGACY_SUBPROTOCOL, SUBPROTOCOL, FoxgloveClient, free_port, wait_for_port
 from mcap.reader import make_reader
 from mcap.records import Schema
 from mcap_ros2.decoder import DecoderFactory
+from websockets.exceptions import InvalidStatus
 
 from loglo_ros import ros
 from loglo_ros.demo.launcher import launch_node, stop_all
@@ -116,8 +125,6 @@ def test_every_topic_is_advertised_with_the_mcap_schema(bridges, tmp_path):
 
 
 def test_every_topic_the_shipped_layout_reads_is_served_under_that_name(bridges):
-    import re
-    from pathlib import Path
 
     layout = (Path(__file__).resolve().parents[3] / "foxglove" / "loglo_monitor.json").read_text()
     paths = set(re.findall(r'"(/[A-Za-z_/]+)', layout))  # topic or topic.field paths
@@ -198,7 +205,6 @@ def test_unsubscribe_stops_the_stream_and_a_new_connection_starts_over(bridges):
 
 
 def test_a_client_offering_only_the_legacy_subprotocol_is_refused_with_400(bridges):
-    from websockets.exceptions import InvalidStatus
 
     with pytest.raises(InvalidStatus) as err:
         FoxgloveClient(f"ws://127.0.0.1:{bridges.off}", subprotocols=(LEGACY_SUBPROTOCOL,))
@@ -324,11 +330,6 @@ client.on("message", (m) => {
 @pytest.fixture(scope="module")
 def ws_protocol_js():
     """Where @foxglove/ws-protocol 0.8.0 is installed (npm, once, into a cache directory)."""
-    import json
-    import os
-    import shutil
-    import subprocess
-    from pathlib import Path
 
     node, npm = shutil.which("node"), shutil.which("npm")
     if node is None or npm is None:
@@ -349,8 +350,6 @@ def ws_protocol_js():
 
 
 def _run_js(ws_protocol_js, port, mode, want):
-    import json
-    import subprocess
 
     node, cache = ws_protocol_js
     proc = subprocess.run([node, "client.js", f"ws://127.0.0.1:{port}", mode, str(want)],
@@ -368,7 +367,6 @@ def test_foxglove_ws_protocol_as_shipped_is_refused_with_400(bridges, ws_protoco
 
 def test_foxglove_ws_protocol_on_an_sdk_v1_socket_reads_decodes_and_is_refused_a_publish(
         bridges, ws_protocol_js):
-    import base64
 
     served = served_topics(ros.MISSING_OPTIONAL)
     proc, events = _run_js(ws_protocol_js, bridges.off, "sdk", len(served))
@@ -395,3 +393,18 @@ def test_foxglove_ws_protocol_on_an_sdk_v1_socket_reads_decodes_and_is_refused_a
     assert statuses and statuses[0]["level"] == 2 and "clientPublish" in statuses[0]["message"]
     (after,) = [e for e in events if e["event"] == "unsubscribed"]
     assert after["received_after"] == 0
+
+
+def test_a_port_in_use_ends_the_node_with_one_line_naming_it(tmp_path):
+
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        p = launch_node("foxglove_node", params={"port": port},
+                        domain_id=held_domain("foxglove_busy_port"), log_dir=tmp_path)
+        assert p.popen.wait(timeout=60) == 2
+    last = p.log().strip().splitlines()[-1]
+    assert last.startswith("foxglove_node: cannot serve on host '127.0.0.1' port "
+                           f"{port} (parameters host, port)"), last
+    assert "Traceback" not in p.log()
