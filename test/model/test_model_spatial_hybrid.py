@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from loglo_ros.model.hybrid.integrators import Tolerances
 from loglo_ros.model.hybrid.spatial import CORNER, spatial_simulator
 from loglo_ros.model.runner import run_scenario
 from loglo_ros.model.scenario import Schedule, load_scenario
@@ -29,9 +30,9 @@ CORPUS = sorted(data_path("scenarios", "corpus").glob("*.yaml"))
 SPATIAL = data_path("scenarios", "spatial")
 
 
-def _agreement(path, machine):
+def _agreement(path, machine, method="RODAS"):
     sc = load_scenario(path)
-    planar = run_scenario(sc, machine=machine)
+    planar = run_scenario(sc, machine=machine, tolerances=Tolerances(method=method))
     sim = spatial_simulator(sc, machine)
     sim.run(sc.duration)
     tr = sim.sample(planar.columns["t"])
@@ -56,7 +57,14 @@ def test_at_swing_zero_a_shipped_planar_scenario_is_reproduced(machine, name):
 @pytest.mark.soak
 @pytest.mark.parametrize("path", CORPUS, ids=[p.stem for p in CORPUS])
 def test_at_swing_zero_a_corpus_scenario_is_reproduced(machine, path):
-    _agreement(path, machine)
+    """Against the planar model on the same integrator (scipy's LSODA, as the 3D one).
+
+    The shift scenarios chain a hundred triggers, some on an arm settling (a rate below
+    0.5 deg/s): there the planar model's own two integrators, RODAS and LSODA, differ by up
+    to 26 ms (measured: corpus_2026_070, _078), and the 3D model agrees with each to that
+    integrator's spread; on the same integrator it agrees within 0.1 ms.
+    """
+    _agreement(path, machine, "LSODA")
 
 
 def test_a_half_turn_trades_the_front_edge_for_the_rear(machine):
