@@ -27,16 +27,23 @@ _PRESSURES = ("boom_p_in", "boom_p_out", "stick_p_in", "stick_p_out")
 
 
 def joint_state(t: float, tilt: float, q4: float, q5: float, v4: float, v5: float,
-                tilt_rate: float = 0.0) -> Any:
-    """A duck-typed sensor_msgs/JointState of (base_tilt, boom, stick) at stamp ``t`` (s)."""
+                tilt_rate: float = 0.0, swing: tuple[float, float] | None = None) -> Any:
+    """A duck-typed sensor_msgs/JointState of (base_tilt, boom, stick) at stamp ``t`` (s).
+
+    ``swing``: (angle rad, rate rad/s) of a ``swing`` joint, appended when given (a 3D run).
+    """
     sec = int(t // 1)
     nsec = int(round((t - sec) * 1e9))
     if nsec >= 10**9:
         sec, nsec = sec + 1, nsec - 10**9
+    names, pos, vel = ["base_tilt", "boom", "stick"], [tilt, q4, q5], [tilt_rate, v4, v5]
+    if swing is not None:
+        names.append("swing")
+        pos.append(swing[0])
+        vel.append(swing[1])
     return SimpleNamespace(
         header=SimpleNamespace(stamp=SimpleNamespace(sec=sec, nanosec=nsec)),
-        name=["base_tilt", "boom", "stick"], position=[tilt, q4, q5],
-        velocity=[tilt_rate, v4, v5], effort=[])
+        name=names, position=pos, velocity=vel, effort=[])
 
 
 def replay(machine: Machine, columns: Mapping[str, Column], *,
@@ -46,7 +53,8 @@ def replay(machine: Machine, columns: Mapping[str, Column], *,
     """Run the monitor over ``columns``; one :class:`Output` per accepted sample.
 
     ``columns`` needs ``t``, ``base_tilt``, ``boom_angle``, ``stick_angle``, ``boom_rate``,
-    ``stick_rate``; ``boom_command``/``stick_command`` are fed when present (and
+    ``stick_rate``; ``swing_angle`` and ``swing_rate`` are fed as the ``swing`` joint when
+    present (a 3D run); ``boom_command``/``stick_command`` are fed when present (and
     ``commands``), the four line pressures ``boom_p_in`` ... ``stick_p_out`` when present
     (and ``pressures``), ``payload_mass`` when it changes (and ``announce_payload``; without
     it the monitor weighs the load from the pressures, as on a machine that announces none:
@@ -77,9 +85,11 @@ def replay(machine: Machine, columns: Mapping[str, Column], *,
                 key = f"{c}_command"
                 if key in cols:
                     pipeline.on_command(c, float(cols[key][i]), t)
+        swing = ((float(cols["swing_angle"][i]), float(cols["swing_rate"][i]))
+                 if "swing_angle" in cols else None)
         msg = joint_state(t, float(cols["base_tilt"][i]), float(cols["boom_angle"][i]),
                           float(cols["stick_angle"][i]), float(cols["boom_rate"][i]),
-                          float(cols["stick_rate"][i]))
+                          float(cols["stick_rate"][i]), swing=swing)
         if pipeline.cfg.tilt_source == "base_tilt":
             pipeline.on_tilt_value(float(cols["base_tilt"][i]), t)
         if pressures and all(k in cols for k in _PRESSURES):

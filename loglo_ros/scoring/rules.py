@@ -167,7 +167,10 @@ def _intervals(timeline: Timeline, member: Iterable[str], t_end: float
 
 
 def _edge(phase: str) -> str:
-    return {"tip_front": "front", "tip_rear": "rear", "both_lift": "both"}.get(phase, phase)
+    """The edge of a tip phase: ``tip_front`` and the 3D model's ``tip_left`` alike."""
+    if phase == "both_lift":
+        return "both"
+    return phase[4:] if phase.startswith("tip_") else phase
 
 
 def tip_events(phases: Timeline, t_end: float, *, rest_gap: float = REST_GAP,

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from loglo_ros.errors import ConfigError
+from loglo_ros.model.runner import build_simulator
 from loglo_ros.model.scenario import (
     Condition,
     Schedule,
@@ -14,6 +15,7 @@ from loglo_ros.model.scenario import (
     load_scenario,
     quintic_move,
 )
+from loglo_ros.nodes.player.core import check_playable
 from loglo_ros.paths import data_path
 
 SHIPPED = sorted(data_path("scenarios").glob("*.yaml"))
@@ -198,3 +200,36 @@ def test_every_shipped_scenario_builds_a_simulator_at_rest(path):
     assert s.t == 0.0 and s.base_tilt == 0.0
     assert s.boom_angle == pytest.approx(sc.boom_angle)
     assert s.payload_mass == sc.payload_mass
+
+
+def test_a_scenario_may_swing_and_stand_on_a_cross_slope(tmp_path):
+    p = tmp_path / "s.yaml"
+    p.write_text("duration: 2.0\ncross_slope_deg: 5.0\nhydraulics: true\n"
+                 "initial: {boom_angle_deg: 10.0, stick_angle_deg: -50.0, swing_deg: 30.0}\n"
+                 "commands: {swing: {interp: linear, points: [[0.0, 0.0], [1.0, 0.5]]}}\n"
+                 "triggers:\n  - {when: {t: {above: 1.5}}, commands: {swing: 0.0}}\n")
+    sc = load_scenario(p)
+    assert sc.spatial
+    assert sc.swing_angle == pytest.approx(math.radians(30.0))
+    assert sc.cross_slope == pytest.approx(math.radians(5.0))
+    assert sc.commands["swing"].values == (0.0, 0.5)
+    assert "swing" in sc.triggers[0].commands
+    planar = p.with_name("planar.yaml")
+    planar.write_text("duration: 2.0\ninitial: {boom_angle_deg: 10.0, stick_angle_deg: -50.0}\n")
+    assert not load_scenario(planar).spatial
+
+
+@pytest.mark.parametrize("extra, key", [
+    ("cross_slope_deg: 5.0\n", "cross_slope"),
+    ("commands: {swing: 0.5}\n", "commands.swing"),
+])
+def test_the_planar_simulator_and_the_live_player_refuse_a_3d_scenario_naming_the_key(
+        tmp_path, extra, key):
+    p = tmp_path / "s.yaml"
+    p.write_text("duration: 2.0\nhydraulics: true\n"
+                 "initial: {boom_angle_deg: 10.0, stick_angle_deg: -50.0}\n" + extra)
+    sc = load_scenario(p)
+    for refuse in (build_simulator, check_playable):
+        with pytest.raises(ConfigError, match="3D model") as info:
+            refuse(sc)
+        assert info.value.key == key and str(p) in str(info.value)

@@ -84,6 +84,9 @@ def test_data_files_land_in_share_loglo_ros(venv):
         assert (share / rel).is_file(), f"{rel} is not installed under {share}"
     shipped = {p.name for p in (ROOT / "scenarios").glob("*.yaml")}
     assert {p.name for p in (share / "scenarios").glob("*.yaml")} == shipped
+    spatial = {p.name for p in (ROOT / "scenarios" / "spatial").glob("*.yaml")}
+    assert spatial and {p.name for p in (share / "scenarios" / "spatial").glob("*.yaml")} \
+        == spatial
     assert (venv / "share" / "ament_index" / "resource_index" / "packages" / "loglo_ros").is_file()
 
 

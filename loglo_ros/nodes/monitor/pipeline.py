@@ -78,6 +78,11 @@ CIRCUITS = ("boom", "stick")
 
 #: Window (s) of the linear fit that gives the base tilt rate for the at-rest test.
 TILT_RATE_WINDOW = 0.1
+#: The look-ahead runs the planar model: it predicts while the swing joint, when heard, is
+#: within this of 0 (rad, the boom's plane along the tracks); with the arm swung further no
+#: forecast is made and the last one's caution is dropped, until the look-ahead swings too
+#: (issue 20). The margins, all four of them, are the footprint's at every swing.
+LOOKAHEAD_SWING_LIMIT = math.radians(2.0)
 
 
 class Forecaster(Protocol):
@@ -979,6 +984,12 @@ class MonitorPipeline:
         est = self.estimate(mono)
         if est is not None:
             self.ahead.last_t = est.t
+            swing = self.last.swing if self.last is not None else None
+            if swing is not None and abs(math.remainder(swing, 2.0 * math.pi)) \
+                    > LOOKAHEAD_SWING_LIMIT:
+                self.ahead.forecast = None
+                self.ahead.forecast_caution = False
+                return None
         return est
 
     def finish_prediction(self, result: Forecast | str, mono: float

@@ -305,3 +305,26 @@ def test_the_worker_ends_with_the_node_process_however_it_ends(tmp_path):
             return
         time.sleep(0.05)
     raise AssertionError(f"the look-ahead worker {pid} outlived its node")
+
+
+def test_the_planar_look_ahead_stands_down_while_the_arm_is_swung_out_of_its_plane(machine):
+    """LOOKAHEAD_SWING_LIMIT: with a swing joint beyond 2 deg no forecast, and its caution
+    dropped; back in the plane it predicts again (issue 20: the look-ahead is planar)."""
+    la = FakeLookAhead(ttt=0.5)                     # every forecast: a tip in 0.5 s
+    p = _pipe(machine, la, predict_rate_hz=100.0)
+
+    def step(t, swing):
+        out = p.on_joint_state(joint_state(t, 0.0, Q4, Q5, 0.0, 0.0, swing=(swing, 0.0)),
+                               None, t)
+        assert not isinstance(out, Rejection), out
+        return p.predict(t)
+
+    f, _ = step(1.00, math.radians(1.0))            # within the limit: it predicts
+    assert f is not None and p.ahead.forecast_caution
+    f, _ = step(1.01, math.radians(10.0))
+    assert f is None and p.ahead.forecast is None and not p.ahead.forecast_caution
+    f, _ = step(1.02, math.radians(-350.0))         # 10 deg, once round: still swung
+    assert f is None
+    n = len(la.seen)
+    f, _ = step(1.03, math.radians(360.5))          # back in the plane
+    assert f is not None and len(la.seen) == n + 1
