@@ -22,7 +22,7 @@ from loglo_ros.model.hybrid.spatial import CORNER, spatial_simulator
 from loglo_ros.model.runner import run_scenario
 from loglo_ros.model.scenario import Schedule, load_scenario
 from loglo_ros.model.spatial import rest_edge_moments
-from loglo_ros.model.spatial_model import BOOM, R_SWING, STICK, SWING
+from loglo_ros.model.spatial_model import R_SWING, SWING
 from loglo_ros.paths import data_path
 
 SHIPPED = sorted(p.stem for p in data_path("scenarios").glob("*.yaml"))
