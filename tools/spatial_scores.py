@@ -23,6 +23,7 @@ SEED, COUNT = 2026, 32
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Regenerate (``--write``) and score the corpus; print the per-edge table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--write", action="store_true", help="regenerate the corpus files first")
     ap.add_argument("--dir", default=str(CORPUS), help="the corpus directory")
@@ -50,9 +51,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         false_alarms += len(s.false_alarms)
         hours += s.duration / 3600.0
         stable_hours += s.stable_time / 3600.0
-        print(f"{sc.name}: " + (", ".join(f"{ev.edge} lead "
-                                          f"{'miss' if not ev.detected else f'{ev.lead_time:.2f} s'}"
-                                          for ev in s.events) or "no tip")
+        said = [f"{ev.edge} lead " + ("miss" if not ev.detected else f"{ev.lead_time:.2f} s")
+                for ev in s.events]
+        print(f"{sc.name}: " + (", ".join(said) or "no tip")
               + (f"; {len(s.false_alarms)} false alarm(s)" if s.false_alarms else ""),
               file=sys.stderr)
     print("| edge | tip events | misses | median lead (s) [min, max] |")
