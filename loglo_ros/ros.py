@@ -155,6 +155,8 @@ def _import_rclpy() -> tuple[dict[str, Any], list[str]]:
         names[pkg] = importlib.import_module(pkg)
     rcl_msg = names["rcl_interfaces"].msg
     executor_name, make_executor = _rclpy_executors(executors)
+    rcl_error = importlib.import_module("rclpy.impl.implementation_singleton") \
+        .rclpy_implementation.RCLError
     _lighten_caller_lookup()
 
     def spin_while(node: Any, keep_going: Callable[[], bool],
@@ -163,7 +165,11 @@ def _import_rclpy() -> tuple[dict[str, Any], list[str]]:
 
         In a new executor of :data:`EXECUTOR`, the signals handled as :class:`_SignalStop`
         says. ``timeout_sec`` bounds each wait for a callback (so how late ``keep_going``
-        and a signal are looked at when none is due).
+        and a signal are looked at when none is due). A shutdown from a callback ends it
+        with ``ExternalShutdownException``, also when the MultiThreadedExecutor runs that
+        callback on a worker thread while this one is building its next wait: rclpy then
+        raises ``RCLError`` ("the given context is not valid") from the wait set or its
+        timeout timer (measured: 5 runs in 100 of the executor test with both cores busy).
         """
         ex = make_executor()
         stop = _SignalStop(importlib.import_module("rclpy.signals"), ex,
@@ -173,7 +179,12 @@ def _import_rclpy() -> tuple[dict[str, Any], list[str]]:
             # spin_once with a timeout, not EventsExecutor.spin(): in rclpy 7.1.6 that one
             # holds the GIL in a busy loop and runs no callback
             while ex.context.ok() and keep_going():
-                ex.spin_once(timeout_sec=timeout_sec)
+                try:
+                    ex.spin_once(timeout_sec=timeout_sec)
+                except rcl_error as exc:
+                    if ex.context.ok():
+                        raise
+                    raise executors.ExternalShutdownException() from exc
                 stop.check()
         finally:
             stop.restore()

@@ -21,21 +21,27 @@ except ImportError:
     HAVE_RCLPY = False
 
 # a node spun by ros.spin: a timer and a subscription to its own topic both run; the timer
-# shuts the context down after five messages came back, and ros.spin returns
+# shuts the context down after five messages came back, and ros.spin returns. The timer
+# sends the next number only once the last one came back (or after 1 s without it: one
+# sent before the subscription matched). Sending one every tick, as before, sent a number
+# twice whenever the round trip took longer than the 20 ms period: [0.0, 0.0, 2.0] in 5 of
+# 100 runs of the multi-threaded executor with both cores busy (two busy loops)
 SPIN = """
-import sys
+import sys, time
 from loglo_ros import ros
 ros.init(args=[], domain_id={domain})
 node = ros.Node("spin_user")
 qos = ros.QoSProfile(depth=10, reliability=ros.ReliabilityPolicy.RELIABLE)
 pub = node.create_publisher(ros.std_msgs.msg.Float64, "tick", qos)
 got = []
+sent = [-1, 0.0]  # (number, monotonic time) of the last one sent
 node.create_subscription(ros.std_msgs.msg.Float64, "tick", lambda m: got.append(m.data), qos)
 
 def tick():
     if len(got) >= 5:
         ros.shutdown()
-    else:
+    elif sent[0] < len(got) or time.monotonic() - sent[1] > 1.0:
+        sent[:] = [len(got), time.monotonic()]
         pub.publish(ros.std_msgs.msg.Float64(data=float(len(got))))
 
 node.create_timer(0.02, tick)
