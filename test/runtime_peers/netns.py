@@ -8,7 +8,8 @@ computer with an Ethernet port. Nothing is added outside the namespace and nothi
 it. Processes run inside with ``ip netns exec``. Needs root (CAP_SYS_ADMIN); where that is
 not permitted the tests skip with the reason. ``private_shm`` gives a namespace its own
 ``/dev/shm`` too (``unshare --mount``), for a remote host that must not share Fast DDS's
-shared-memory segments with this one.
+shared-memory segments with this one; ``shared_shm`` one fresh ``/dev/shm`` (a directory of
+the machine's, bind-mounted) that every process of the namespace shares, removed at the end.
 """
 
 import contextlib
@@ -46,6 +47,18 @@ def unavailable() -> str:
     return ""
 
 
+def _shm_parent() -> str | None:
+    """Where a shared namespace's /dev/shm directory is made: the machine's /dev/shm when it
+    is a writable tmpfs (None, the temp dir, otherwise)."""
+    shm = Path("/dev/shm")
+    try:
+        with open("/proc/mounts") as mounts:
+            tmpfs = any(f.split()[1:3] == ["/dev/shm", "tmpfs"] for f in mounts)
+    except OSError:
+        tmpfs = False
+    return str(shm) if tmpfs and os.access(shm, os.W_OK) else None
+
+
 class Namespace:
     """One network namespace; ``prefix`` runs a command inside it.
 
@@ -63,6 +76,7 @@ class Namespace:
         self.address = address
         self.peer_address = peer_address
         self.prefix: tuple[str, ...] = ("ip", "netns", "exec", self.name)
+        self.shm_dir: str | None = None
         if private_shm:
             # a host of its own: a mount namespace with an empty /dev/shm, so Fast DDS's
             # shared-memory transport cannot reach the processes of the other namespaces
@@ -71,8 +85,11 @@ class Namespace:
         elif shared_shm:
             # one fresh /dev/shm for every process of this namespace (they talk over Fast
             # DDS's shared memory, as on one host), away from the segments that killed
-            # processes of earlier tests left in the machine's /dev/shm
-            self.shm_dir = tempfile.mkdtemp(prefix="loglo_shm_")
+            # processes of earlier tests left in the machine's /dev/shm: a directory of
+            # the machine's /dev/shm (tmpfs, as a host's /dev/shm is; under /tmp it was on
+            # the disk, ext4 here, and Fast DDS's segments and port mutexes were files
+            # written back to it), removed with the namespace
+            self.shm_dir = tempfile.mkdtemp(prefix="loglo_shm_", dir=_shm_parent())
             self.prefix += ("unshare", "--mount", "--propagation", "private", "sh", "-c",
                             f'mount --bind {self.shm_dir} /dev/shm && exec "$@"', "sh")
 
@@ -102,6 +119,8 @@ class Namespace:
 
     def __exit__(self, *exc: object) -> None:
         _ip("netns", "del", self.name)
+        if self.shm_dir is not None:  # the processes that used it have ended
+            shutil.rmtree(self.shm_dir, ignore_errors=True)
 
     def interfaces(self) -> str:
         """``ip -br addr`` inside the namespace (for failure messages)."""
