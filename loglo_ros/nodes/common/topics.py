@@ -73,6 +73,7 @@ TF = "/tf"
 CLOCK = "/clock"
 BOOM_COMMAND = "boom/valve_command"
 STICK_COMMAND = "stick/valve_command"
+SWING_COMMAND = "swing/valve_command"
 PAYLOAD_MASS = "payload_mass"
 SIM_RESET = "sim/reset"
 FRONT_MARGIN = "tipover/front_margin"
@@ -151,6 +152,9 @@ TOPICS: tuple[Topic, ...] = (
     Topic(STICK_COMMAND, "std_msgs/msg/Float64", QosKind.COMMAND,
           (TELEOP, PLAYER, GUARD, FOXGLOVE),
           (SIM, MONITOR), "stick spool command in [-1, 1], > 0 moves the stick out"),
+    Topic(SWING_COMMAND, "std_msgs/msg/Float64", QosKind.COMMAND, (TELEOP, PLAYER), (),
+          "swing spool command in [-1, 1], > 0 swings the boom to the left (counter-clockwise "
+          "seen from above); for the 3D model"),
     Topic(PAYLOAD_MASS, "std_msgs/msg/Float64", QosKind.COMMAND, (TELEOP, PLAYER),
           (SIM, MONITOR, GUARD), "payload at the stick tip (kg); 0 drops it"),
     Topic(SIM_RESET, "std_msgs/msg/Empty", QosKind.COMMAND, (TELEOP,), (SIM,),
