@@ -1,6 +1,7 @@
-# Parameters of teleop_node (loglo_ros.nodes.teleop.node): keyboard teleoperation of the
-# boom and stick valves. ROS 2 params-file layout. Run it in its own terminal: `ros2 run
-# loglo_ros teleop_node --ros-args --params-file msg_config/teleop_node.yaml`.
+# Parameters of teleop_node (loglo_ros.nodes.teleop.node): keyboard or joystick
+# teleoperation of the boom, stick and swing valves. ROS 2 params-file layout. Run it in its
+# own terminal: `ros2 run loglo_ros teleop_node --ros-args --params-file
+# msg_config/teleop_node.yaml`.
 # Generated from loglo_ros/nodes/teleop/params.py by `python
 # tools/gen_params.py --write`: edit the schema there, not this file.
 /**:
@@ -17,9 +18,12 @@
     # Initial spool command magnitude of the boom (q/z change it by 10 %). Rule: in [0.05,
     # 1].
     boom_scale: 0.5
-    # Initial spool command magnitude of the stick (w/x change it by 10 %; e/c both). Rule:
-    # in [0.05, 1].
+    # Initial spool command magnitude of the stick (e/c change it by 10 %, q/z all three).
+    # Rule: in [0.05, 1].
     stick_scale: 0.5
+    # Initial spool command magnitude of the swing (h/; swing left/right,
+    # swing/valve_command; t/b change it by 10 %, q/z all three). Rule: in [0.05, 1].
+    swing_scale: 0.5
     # Mass (kg) published on payload_mass by the pick key (p); the drop key (d) publishes 0.
     # Rule: finite, >= 0.
     payload_mass: 5000.0
@@ -53,18 +57,29 @@
     # Joy: the stick's axis index (> 0 moves the stick out). Rule: >= 0. Run-time change:
     # refused: fixed at start.
     axis_stick: 4
+    # Joystick axis of the swing (swing/valve_command): > 0 swings the boom to the left. 0
+    # is the left stick's horizontal axis on the usual pads (joy reports pushed left as >
+    # 0), as the swing on an excavator's ISO pattern. It must differ from axis_boom and
+    # axis_stick. Rule: >= 0. Run-time change: refused: fixed at start.
+    axis_swing: 0
     # Joy: boom command per unit axis. Rule: in (0, 1]. Run-time change: refused: fixed at
     # start.
     scale_boom: 0.5
     # Joy: stick command per unit axis. Rule: in (0, 1]. Run-time change: refused: fixed at
     # start.
     scale_stick: 0.5
+    # Joy: swing command per unit axis. Rule: in (0, 1]. Run-time change: refused: fixed at
+    # start.
+    scale_swing: 0.5
     # Joy: boom command per unit axis with turbo held. Rule: in (0, 1]. Run-time change:
     # refused: fixed at start.
     scale_turbo_boom: 1.0
     # Joy: stick command per unit axis with turbo held. Rule: in (0, 1]. Run-time change:
     # refused: fixed at start.
     scale_turbo_stick: 1.0
+    # Joy: swing command per unit axis with turbo held. Rule: in (0, 1]. Run-time change:
+    # refused: fixed at start.
+    scale_turbo_swing: 1.0
     # Joy: an axis value within +-this counts as zero. Rule: in [0, 1). Run-time change:
     # refused: fixed at start.
     deadzone: 0.05

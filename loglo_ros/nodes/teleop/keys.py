@@ -4,19 +4,26 @@ Everything here is free of ROS: the bindings and the :class:`Teleop` state machi
 (time is passed in), and :class:`KeyReader` only touches a file descriptor. The node
 (``teleop/node.py``) glues them to the topics.
 
-The layout follows ``teleop_twist_keyboard``: the 3 x 3 block around ``k`` moves the two
-circuits, ``q/z`` scale both speeds, ``w/x`` the boom only, ``e/c`` the stick only::
+The layout follows ``teleop_twist_keyboard``: the 3 x 3 block around ``k`` moves the two arm
+circuits, the keys either side of the block's middle row (``h`` and ``;``) swing the upper
+structure, ``q/z`` scale all speeds, ``w/x`` the boom only, ``e/c`` the stick only, ``t/b``
+the swing only::
 
     u  i  o        i / ,   boom up / down            (boom command +/-)
-    j  k  l        l / j   stick out / in            (stick command +/-)
-    m  ,  .        u o m . the four diagonals        k or space: stop
+ h  j  k  l  ;     l / j   stick out / in            (stick command +/-)
+    m  ,  .        h / ;   swing left / right        (swing command +/-)
+                   u o m . the four diagonals        k or space: stop
 
     p  pick the payload (publish ``payload_mass``)   d  drop it (publish 0 kg)
     r  reset the simulator                           Ctrl-C or Ctrl-D: quit
 
 Signs follow the hydraulics: a positive boom command raises the boom (``boom_angle``
 increases), a positive stick command moves the stick out (``stick_angle`` increases towards
-0). Commands are spool commands in [-1, 1]: direction times the current scale.
+0), a positive swing command swings the boom to the left (the swing angle psi increases,
+counter-clockwise seen from above; ``swing/valve_command``, for the 3D model). Commands are
+spool commands in [-1, 1]: direction times the current scale. A key sets all three
+directions at once (a terminal repeats only the last key held), so the swing keys stop the
+arm and the arm keys stop the swing.
 
 Deadman: a moving command holds only while its key keeps arriving. A terminal repeats a held
 key every few tens of milliseconds; when no key arrives for ``key_timeout`` seconds (the key
@@ -37,26 +44,30 @@ from dataclasses import dataclass
 from enum import Enum
 from typing import Any
 
-#: key -> (boom direction, stick direction)
-MOVE_BINDINGS: Mapping[str, tuple[int, int]] = {
-    "i": (1, 0),
-    ",": (-1, 0),
-    "l": (0, 1),
-    "j": (0, -1),
-    "u": (1, -1),
-    "o": (1, 1),
-    "m": (-1, -1),
-    ".": (-1, 1),
+#: key -> (boom direction, stick direction, swing direction)
+MOVE_BINDINGS: Mapping[str, tuple[int, int, int]] = {
+    "i": (1, 0, 0),
+    ",": (-1, 0, 0),
+    "l": (0, 1, 0),
+    "j": (0, -1, 0),
+    "u": (1, -1, 0),
+    "o": (1, 1, 0),
+    "m": (-1, -1, 0),
+    ".": (-1, 1, 0),
+    "h": (0, 0, 1),    # swing left (counter-clockwise seen from above)
+    ";": (0, 0, -1),   # swing right
 }
 
-#: key -> (boom scale factor, stick scale factor)
-SCALE_BINDINGS: Mapping[str, tuple[float, float]] = {
-    "q": (1.1, 1.1),
-    "z": (0.9, 0.9),
-    "w": (1.1, 1.0),
-    "x": (0.9, 1.0),
-    "e": (1.0, 1.1),
-    "c": (1.0, 0.9),
+#: key -> (boom scale factor, stick scale factor, swing scale factor)
+SCALE_BINDINGS: Mapping[str, tuple[float, float, float]] = {
+    "q": (1.1, 1.1, 1.1),
+    "z": (0.9, 0.9, 0.9),
+    "w": (1.1, 1.0, 1.0),
+    "x": (0.9, 1.0, 1.0),
+    "e": (1.0, 1.1, 1.0),
+    "c": (1.0, 0.9, 1.0),
+    "t": (1.0, 1.0, 1.1),
+    "b": (1.0, 1.0, 0.9),
 }
 
 STOP_KEYS = frozenset({"k", " "})
@@ -72,11 +83,12 @@ MAX_SCALE = 1.0
 
 #: The key help printed by the node at start.
 HELP = """\
-Moving the boom and stick (hold the key; release = stop):
+Moving the boom, stick and swing (hold the key; release = stop):
     u  i  o        i / ,   boom up / down
-    j  k  l        l / j   stick out / in
-    m  ,  .        u o m . diagonals;  k or space: stop
-q/z: both speeds +/-10 %   w/x: boom speed only   e/c: stick speed only
+ h  j  k  l  ;     l / j   stick out / in
+    m  ,  .        h / ;   swing left / right
+                   u o m . diagonals;  k or space: stop
+q/z: all speeds +/-10 %   w/x: boom speed only   e/c: stick only   t/b: swing only
 p: pick the payload   d: drop it   r: reset the simulator   Ctrl-C / Ctrl-D: quit
 """
 
@@ -97,13 +109,15 @@ class TeleopConfig:
     """Teleop parameters, validated once.
 
     ``key_timeout`` (s): deadman time without a key before the command returns to zero.
-    ``boom_scale``, ``stick_scale``: initial command magnitudes in (0, 1].
+    ``boom_scale``, ``stick_scale``, ``swing_scale``: initial command magnitudes in
+    [MIN_SCALE, MAX_SCALE].
     ``payload_mass`` (kg): the mass published by the pick key.
     """
 
     key_timeout: float = 0.3
     boom_scale: float = 0.5
     stick_scale: float = 0.5
+    swing_scale: float = 0.5
     payload_mass: float = 5000.0
 
     def __post_init__(self) -> None:
@@ -111,7 +125,7 @@ class TeleopConfig:
         if not (math.isfinite(self.key_timeout) and self.key_timeout > 0.0):
             raise ValueError(f"teleop parameter key_timeout: must be finite and > 0 s, "
                              f"got {self.key_timeout!r}")
-        for name in ("boom_scale", "stick_scale"):
+        for name in ("boom_scale", "stick_scale", "swing_scale"):
             v = getattr(self, name)
             if not (math.isfinite(v) and MIN_SCALE <= v <= MAX_SCALE):
                 raise ValueError(f"teleop parameter {name}: must be in [{MIN_SCALE}, "
@@ -123,10 +137,11 @@ class TeleopConfig:
 
 @dataclass(frozen=True)
 class Command:
-    """Spool commands to publish, each in [-1, 1]."""
+    """Spool commands to publish, each in [-1, 1] (``swing`` 0 unless a swing key is held)."""
 
     boom: float
     stick: float
+    swing: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -165,19 +180,26 @@ class Teleop:
         self.config = config
         self.boom_scale = config.boom_scale
         self.stick_scale = config.stick_scale
-        self._direction = (0, 0)
+        self.swing_scale = config.swing_scale
+        self._direction = (0, 0, 0)
         self._last_key: float | None = None
         self._zero_pending = False
 
     @property
+    def scales(self) -> tuple[float, float, float]:
+        """(boom, stick, swing) command magnitudes now."""
+        return (self.boom_scale, self.stick_scale, self.swing_scale)
+
+    @property
     def active(self) -> bool:
         """True while a motion key holds a non-zero command."""
-        return self._direction != (0, 0)
+        return self._direction != (0, 0, 0)
 
     def command(self) -> Command:
         """The command the current direction and scales ask for (zero when idle)."""
-        b, s = self._direction
-        return Command(boom=b * self.boom_scale, stick=s * self.stick_scale)
+        b, s, w = self._direction
+        return Command(boom=b * self.boom_scale, stick=s * self.stick_scale,
+                       swing=w * self.swing_scale)
 
     def press(self, key: str, now: float) -> KeyResult:
         """Apply one key that arrived at time ``now`` (s)."""
@@ -188,9 +210,10 @@ class Teleop:
         elif key in STOP_KEYS or event is Event.QUIT:
             self._stop()
         elif key in SCALE_BINDINGS:
-            fb, fs = SCALE_BINDINGS[key]
+            fb, fs, fw = SCALE_BINDINGS[key]
             self.boom_scale = _clamp(self.boom_scale * fb, MIN_SCALE, MAX_SCALE)
             self.stick_scale = _clamp(self.stick_scale * fs, MIN_SCALE, MAX_SCALE)
+            self.swing_scale = _clamp(self.swing_scale * fw, MIN_SCALE, MAX_SCALE)
             if self.active:  # a speed change while moving keeps the deadman alive
                 self._last_key = now
         mass = None
@@ -222,13 +245,13 @@ class Teleop:
             return self.command()
         if self._zero_pending:
             self._zero_pending = False
-            return Command(0.0, 0.0)
+            return Command(0.0, 0.0, 0.0)
         return None
 
     def _stop(self) -> None:
         if self.active:
             self._zero_pending = True
-        self._direction = (0, 0)
+        self._direction = (0, 0, 0)
         self._last_key = None
 
 

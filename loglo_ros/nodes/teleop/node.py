@@ -1,7 +1,8 @@
-"""Keyboard teleoperation of the boom and stick valves, in the manner of teleop_twist_keyboard.
+"""Keyboard teleoperation of the boom, stick and swing valves, as teleop_twist_keyboard does.
 
-Publishes ``boom/valve_command`` and ``stick/valve_command`` (std_msgs/Float64, spool
-commands in [-1, 1]), ``payload_mass`` (std_msgs/Float64, kg) on the pick/drop keys and
+Publishes ``boom/valve_command``, ``stick/valve_command`` and ``swing/valve_command``
+(std_msgs/Float64, spool commands in [-1, 1]; the swing's is for the 3D model and follows the
+same rules: re-published at ``rate_hz`` while held, one zero on release or deadman), ``payload_mass`` (std_msgs/Float64, kg) on the pick/drop keys and
 ``sim/reset`` (std_msgs/Empty). The key bindings and the deadman live in
 :mod:`loglo_ros.nodes.teleop.keys`; this module only wires them to the topics.
 
@@ -66,12 +67,14 @@ class TeleopNode(ros.Node):
         self.status_line = bool(self.params.status_line)
         self.status_period = float(self.params.status_period)
         self.board = StatusBoard()
-        self.sent = Command(0.0, 0.0)
+        self.sent = Command(0.0, 0.0, 0.0)
         f64 = std_msgs.msg.Float64
         self._boom_pub = self.create_publisher(
             f64, topics.BOOM_COMMAND, topics.qos_for(ros, topics.BOOM_COMMAND))
         self._stick_pub = self.create_publisher(
             f64, topics.STICK_COMMAND, topics.qos_for(ros, topics.STICK_COMMAND))
+        self._swing_pub = self.create_publisher(
+            f64, topics.SWING_COMMAND, topics.qos_for(ros, topics.SWING_COMMAND))
         self._payload_pub = self.create_publisher(
             f64, topics.PAYLOAD_MASS, topics.qos_for(ros, topics.PAYLOAD_MASS))
         self._reset_pub = self.create_publisher(
@@ -116,11 +119,13 @@ class TeleopNode(ros.Node):
         if self.mode == "joy":
             c = self.joy.config
             return self.board.line(now, boom_scale=c.scale_boom, stick_scale=c.scale_stick,
-                                   boom=self.sent.boom, stick=self.sent.stick, mode="joy",
+                                   swing_scale=c.scale_swing, boom=self.sent.boom,
+                                   stick=self.sent.stick, swing=self.sent.swing, mode="joy",
                                    deadman=self.joy.enabled)
         return self.board.line(now, boom_scale=self.teleop.boom_scale,
-                               stick_scale=self.teleop.stick_scale, boom=self.sent.boom,
-                               stick=self.sent.stick)
+                               stick_scale=self.teleop.stick_scale,
+                               swing_scale=self.teleop.swing_scale, boom=self.sent.boom,
+                               stick=self.sent.stick, swing=self.sent.swing)
 
 
     # -- input -------------------------------------------------------------------------------
@@ -145,12 +150,13 @@ class TeleopNode(ros.Node):
         """Publish the command due at ``now`` (s), if any, and return it."""
         if self.mode == "joy":
             j = self.joy.tick(now)
-            cmd = None if j is None else Command(j[0], j[1])
+            cmd = None if j is None else Command(*j)
         else:
             cmd = self.teleop.tick(now)
         if cmd is not None:
             self._boom_pub.publish(std_msgs.msg.Float64(data=cmd.boom))
             self._stick_pub.publish(std_msgs.msg.Float64(data=cmd.stick))
+            self._swing_pub.publish(std_msgs.msg.Float64(data=cmd.swing))
             self.sent = cmd
         return cmd
 
@@ -172,6 +178,7 @@ class TeleopNode(ros.Node):
         self.teleop.config = config
         self.teleop.boom_scale = config.boom_scale
         self.teleop.stick_scale = config.stick_scale
+        self.teleop.swing_scale = config.swing_scale
 
 
 def run(node: TeleopNode, reader: KeyReader, *, clock: Callable[[], float] = time.monotonic,
@@ -189,7 +196,7 @@ def run(node: TeleopNode, reader: KeyReader, *, clock: Callable[[], float] = tim
     next_tick = clock()
     next_show = clock()
     keys = True
-    scales = (node.teleop.boom_scale, node.teleop.stick_scale)
+    scales = node.teleop.scales
     while ros.ok():
         text = reader.read(next_tick - clock()) if keys else ""
         if not keys:
@@ -204,9 +211,10 @@ def run(node: TeleopNode, reader: KeyReader, *, clock: Callable[[], float] = tim
         if text and node.handle_text(text, now):
             node.stop(now)
             return
-        if echo is not None and (node.teleop.boom_scale, node.teleop.stick_scale) != scales:
-            scales = (node.teleop.boom_scale, node.teleop.stick_scale)
-            echo(f"boom scale {scales[0]:.2f}  stick scale {scales[1]:.2f}")
+        if echo is not None and node.teleop.scales != scales:
+            scales = node.teleop.scales
+            echo(f"boom scale {scales[0]:.2f}  stick scale {scales[1]:.2f}  "
+                 f"swing scale {scales[2]:.2f}")
         if show is not None and now >= next_show:
             show(node.status(now))
             next_show = now + node.status_period

@@ -27,8 +27,8 @@ UNIT_SCALE = Check("in (0, 1]", open_closed(0.0, 1.0), 0.0, 1.0)
 
 
 TELEOP_NODE = Schema("teleop_node", (
-    "Parameters of teleop_node (loglo_ros.nodes.teleop.node): keyboard teleoperation of the "
-    "boom and stick valves. ROS 2 params-file layout. Run it in its own terminal: `ros2 run "
+    "Parameters of teleop_node (loglo_ros.nodes.teleop.node): keyboard or joystick "
+    "teleoperation of the boom, stick and swing valves. ROS 2 params-file layout. Run it in its own terminal: `ros2 run "
     "loglo_ros teleop_node --ros-args --params-file msg_config/teleop_node.yaml`."), (
     Param("key_timeout", 0.3, "deadman (s): no key for this long returns the command to zero",
           POSITIVE,
@@ -44,8 +44,12 @@ TELEOP_NODE = Schema("teleop_node", (
           note="Initial spool command magnitude of the boom (q/z change it by 10 %)."),
     Param("stick_scale", 0.5, "initial stick command magnitude",
           within(MIN_SCALE, MAX_SCALE),
-          note="Initial spool command magnitude of the stick (w/x change it by 10 %; e/c "
-          "both)."),
+          note="Initial spool command magnitude of the stick (e/c change it by 10 %, q/z "
+          "all three)."),
+    Param("swing_scale", 0.5, "initial swing command magnitude",
+          within(MIN_SCALE, MAX_SCALE),
+          note="Initial spool command magnitude of the swing (h/; swing left/right, "
+          "swing/valve_command; t/b change it by 10 %, q/z all three)."),
     Param("payload_mass", 5000.0, "mass (kg) the pick key publishes", NON_NEGATIVE,
           note="Mass (kg) published on payload_mass by the pick key (p); the drop key (d) "
           "publishes 0."),
@@ -71,11 +75,20 @@ TELEOP_NODE = Schema("teleop_node", (
           When.FIXED),
     Param("axis_stick", 4, "joy: the stick's axis index (> 0 moves the stick out)",
           at_least(0), When.FIXED),
+    Param("axis_swing", 0, "joy: the swing's axis index (> 0 swings the boom to the left); "
+          "the three axes differ", at_least(0), When.FIXED,
+          "Joystick axis of the swing (swing/valve_command): > 0 swings the boom to the "
+          "left. 0 is the left stick's horizontal axis on the usual pads (joy reports "
+          "pushed left as > 0), as the swing on an excavator's ISO pattern. It must differ "
+          "from axis_boom and axis_stick."),
     Param("scale_boom", 0.5, "joy: boom command per unit axis", UNIT_SCALE, When.FIXED),
     Param("scale_stick", 0.5, "joy: stick command per unit axis", UNIT_SCALE, When.FIXED),
+    Param("scale_swing", 0.5, "joy: swing command per unit axis", UNIT_SCALE, When.FIXED),
     Param("scale_turbo_boom", 1.0, "joy: boom command per unit axis with turbo held",
           UNIT_SCALE, When.FIXED),
     Param("scale_turbo_stick", 1.0, "joy: stick command per unit axis with turbo held",
+          UNIT_SCALE, When.FIXED),
+    Param("scale_turbo_swing", 1.0, "joy: swing command per unit axis with turbo held",
           UNIT_SCALE, When.FIXED),
     Param("deadzone", 0.05, "joy: an axis value within +-this counts as zero",
           Check("in [0, 1)", closed_open(0.0, 1.0), 0.0, 1.0), When.FIXED),

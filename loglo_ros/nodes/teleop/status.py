@@ -14,7 +14,8 @@ for a terminal: carriage return, the line, erase to the end of the line (the lin
 place, as ``top`` does).
 
 :class:`JoyMapper` is the joystick mode (``sensor_msgs/Joy``), in the manner of
-``teleop_twist_joy``: the commands follow two axes only while the deadman (enable) button is
+``teleop_twist_joy``: the commands follow three axes (boom, stick, swing) only while the
+deadman (enable) button is
 held, the turbo button selects the full-scale factors, and releasing the deadman sends one
 zero command and then nothing (so the joystick does not fight another command source).
 """
@@ -67,13 +68,15 @@ class StatusBoard:
         return self.values[name], ""
 
     def line(self, now: float, *, boom_scale: float, stick_scale: float, boom: float,
-             stick: float, mode: str = "keys", deadman: bool | None = None) -> str:
-        """The status line at ``now``: scales, commands sent, then the machine's state."""
+             stick: float, swing_scale: float, swing: float, mode: str = "keys",
+             deadman: bool | None = None) -> str:
+        """The status line at ``now``: scales, commands sent (b boom, s stick, w swing), then
+        the machine's state."""
         parts = [f"{mode}"]
         if deadman is not None:
             parts.append("DEADMAN" if deadman else "released")
-        parts.append(f"scale b{boom_scale:.2f} s{stick_scale:.2f}")
-        parts.append(f"sent b{boom:+.2f} s{stick:+.2f}")
+        parts.append(f"scale b{boom_scale:.2f} s{stick_scale:.2f} w{swing_scale:.2f}")
+        parts.append(f"sent b{boom:+.2f} s{stick:+.2f} w{swing:+.2f}")
         tilt, f = self._get("tilt", now)
         parts.append("tilt " + (f or f"{math.degrees(tilt):+.2f}deg"))
         for name, label in (("front_margin", "Mf"), ("rear_margin", "-Mr")):
@@ -103,24 +106,28 @@ class JoyConfig:
     """Joystick mapping (teleop_twist_joy's parameter names where they apply).
 
     ``enable_button``: the deadman button index; ``enable_turbo_button``: the turbo button
-    (-1: none); ``axis_boom``, ``axis_stick``: axis indices (a positive axis value raises the
-    boom / moves the stick out, times the scale); ``scale_boom``, ``scale_stick``: command
-    per unit axis; ``scale_turbo_boom``, ``scale_turbo_stick``: the same with turbo held;
-    ``deadzone``: |axis| below it counts as zero.
+    (-1: none); ``axis_boom``, ``axis_stick``, ``axis_swing``: axis indices (a positive axis
+    value raises the boom / moves the stick out / swings the boom to the left, times the
+    scale); ``scale_boom``, ``scale_stick``, ``scale_swing``: command per unit axis;
+    ``scale_turbo_boom``, ``scale_turbo_stick``, ``scale_turbo_swing``: the same with turbo
+    held; ``deadzone``: |axis| below it counts as zero. The three axes must differ.
     """
 
     enable_button: int = 4
     enable_turbo_button: int = 5
     axis_boom: int = 1
     axis_stick: int = 4
+    axis_swing: int = 0
     scale_boom: float = 0.5
     scale_stick: float = 0.5
+    scale_swing: float = 0.5
     scale_turbo_boom: float = 1.0
     scale_turbo_stick: float = 1.0
+    scale_turbo_swing: float = 1.0
     deadzone: float = 0.05
 
     def __post_init__(self) -> None:
-        for name in ("enable_button", "axis_boom", "axis_stick"):
+        for name in ("enable_button", "axis_boom", "axis_stick", "axis_swing"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int) or v < 0:
                 raise ValueError(f"teleop parameter {name}: must be an index >= 0, got {v!r}")
@@ -131,7 +138,15 @@ class JoyConfig:
         if v == self.enable_button:
             raise ValueError("teleop parameters enable_button, enable_turbo_button: must "
                              f"differ, both {v}")
-        for name in ("scale_boom", "scale_stick", "scale_turbo_boom", "scale_turbo_stick"):
+        axes = {"axis_boom": self.axis_boom, "axis_stick": self.axis_stick,
+                "axis_swing": self.axis_swing}
+        for a, b in (("axis_boom", "axis_stick"), ("axis_boom", "axis_swing"),
+                     ("axis_stick", "axis_swing")):
+            if axes[a] == axes[b]:
+                raise ValueError(f"teleop parameters {a}, {b}: must differ (one axis would "
+                                 f"move two circuits), both {axes[a]}")
+        for name in ("scale_boom", "scale_stick", "scale_swing", "scale_turbo_boom",
+                     "scale_turbo_stick", "scale_turbo_swing"):
             s = getattr(self, name)
             if not (isinstance(s, (int, float)) and math.isfinite(s) and 0.0 < s <= 1.0):
                 raise ValueError(f"teleop parameter {name}: must be in (0, 1], got {s!r}")
@@ -151,7 +166,7 @@ class JoyMapper:
         self.config = config
         self.timeout = timeout
         self.enabled = False
-        self._cmd = (0.0, 0.0)
+        self._cmd = (0.0, 0.0, 0.0)
         self._last: float | None = None
         self._zero_pending = False
 
@@ -175,22 +190,24 @@ class JoyMapper:
         turbo = c.enable_turbo_button >= 0 and button(c.enable_turbo_button)
         kb = c.scale_turbo_boom if turbo else c.scale_boom
         ks = c.scale_turbo_stick if turbo else c.scale_stick
+        kw = c.scale_turbo_swing if turbo else c.scale_swing
         self.enabled = True
-        self._cmd = (axis(c.axis_boom) * kb, axis(c.axis_stick) * ks)
+        self._cmd = (axis(c.axis_boom) * kb, axis(c.axis_stick) * ks, axis(c.axis_swing) * kw)
 
     def _release(self) -> None:
         if self.enabled:
             self._zero_pending = True
         self.enabled = False
-        self._cmd = (0.0, 0.0)
+        self._cmd = (0.0, 0.0, 0.0)
 
-    def tick(self, now: float) -> tuple[float, float] | None:
-        """The command to publish now, or None (idle: the deadman released, zero sent)."""
+    def tick(self, now: float) -> tuple[float, float, float] | None:
+        """(boom, stick, swing) to publish now, or None (idle: the deadman released, zero
+        sent)."""
         if self.enabled and self._last is not None and now - self._last > self.timeout:
             self._release()
         if self.enabled:
             return self._cmd
         if self._zero_pending:
             self._zero_pending = False
-            return (0.0, 0.0)
+            return (0.0, 0.0, 0.0)
         return None

@@ -5,9 +5,15 @@ import os
 import pytest
 
 from loglo_ros.nodes.teleop.keys import (
+    DROP_KEY,
     MAX_SCALE,
     MIN_SCALE,
     MOVE_BINDINGS,
+    PICK_KEY,
+    QUIT_KEYS,
+    RESET_KEY,
+    SCALE_BINDINGS,
+    STOP_KEYS,
     Command,
     Event,
     KeyReader,
@@ -38,10 +44,65 @@ def test_motion_keys_command_direction_times_scale(key, boom, stick):
     assert t.tick(0.0) == Command(boom, stick)
 
 
-def test_every_motion_key_is_in_the_3x3_block_around_k():
-    assert set(MOVE_BINDINGS) == set("uiojlm,.")
-    assert {b for b, _ in MOVE_BINDINGS.values()} == {-1, 0, 1}
-    assert {s for _, s in MOVE_BINDINGS.values()} == {-1, 0, 1}
+def test_every_arm_key_is_in_the_3x3_block_around_k_and_the_swing_keys_flank_it():
+    assert set(MOVE_BINDINGS) == set("uiojlm,.") | {"h", ";"}
+    assert {b for b, _, _ in MOVE_BINDINGS.values()} == {-1, 0, 1}
+    assert {s for _, s, _ in MOVE_BINDINGS.values()} == {-1, 0, 1}
+    # the swing keys move the swing only, and only they move it
+    assert {k: d for k, d in MOVE_BINDINGS.items() if d[2]} == {"h": (0, 0, 1),
+                                                                 ";": (0, 0, -1)}
+
+
+def test_no_key_is_bound_twice():
+    tables = [set(MOVE_BINDINGS), set(SCALE_BINDINGS), set(STOP_KEYS), {PICK_KEY},
+              {DROP_KEY}, {RESET_KEY}, set(QUIT_KEYS)]
+    keys = [k for t in tables for k in t]
+    assert len(keys) == len(set(keys))
+
+
+@pytest.mark.parametrize(("key", "swing"), [("h", 0.5), (";", -0.5)])
+def test_swing_keys_command_the_swing_only(key, swing):
+    t = make(swing_scale=0.5)
+    t.press(key, 0.0)
+    assert t.tick(0.0) == Command(0.0, 0.0, swing)
+    assert classify(key) is Event.NONE
+
+
+def test_swing_key_held_then_released_gives_one_zero_then_idle():
+    t = make(key_timeout=0.3, swing_scale=0.4)
+    for n in range(30):                 # held: repeats every 33 ms for one second
+        t.press("h", n * 0.033)
+        assert t.tick(n * 0.033) == Command(0.0, 0.0, 0.4)
+    last = 29 * 0.033
+    assert t.tick(last + 0.29) == Command(0.0, 0.0, 0.4)
+    assert t.tick(last + 0.31) == Command(0.0, 0.0, 0.0)
+    assert t.tick(last + 0.35) is None
+
+
+def test_an_arm_key_after_a_swing_key_stops_the_swing():
+    t = make(boom_scale=0.5, swing_scale=0.5)
+    t.press(";", 0.0)
+    assert t.tick(0.0) == Command(0.0, 0.0, -0.5)
+    t.press("i", 0.05)
+    assert t.tick(0.05) == Command(0.5, 0.0, 0.0)
+    t.press("k", 0.1)                   # stop
+    assert t.tick(0.1) == Command(0.0, 0.0, 0.0)
+
+
+def test_swing_scale_keys_and_q_z_scale_the_swing_within_the_range():
+    t = make(boom_scale=0.5, stick_scale=0.5, swing_scale=0.5)
+    t.press("t", 0.0)                   # swing only up
+    assert t.scales == pytest.approx((0.5, 0.5, 0.55))
+    t.press("b", 0.0)                   # swing only down
+    assert t.scales == pytest.approx((0.5, 0.5, 0.495))
+    t.press("q", 0.0)                   # all three
+    assert t.scales == pytest.approx((0.55, 0.55, 0.5445))
+    for _ in range(100):
+        t.press("t", 0.0)
+    assert t.swing_scale == MAX_SCALE
+    for _ in range(200):
+        t.press("b", 0.0)
+    assert t.swing_scale == MIN_SCALE and t.boom_scale == pytest.approx(0.55)
 
 
 def test_held_key_repeats_keep_the_command_then_release_gives_one_zero_then_idle():
@@ -175,6 +236,7 @@ def test_keys_from_text_drops_line_ends_only():
 @pytest.mark.parametrize(("field", "value"), [
     ("key_timeout", 0.0), ("key_timeout", float("nan")), ("boom_scale", 0.0),
     ("stick_scale", 1.5), ("boom_scale", float("inf")), ("payload_mass", -1.0),
+    ("swing_scale", 0.0), ("swing_scale", float("nan")),
 ])
 def test_bad_config_is_rejected_naming_the_parameter(field, value):
     with pytest.raises(ValueError, match=field):

@@ -37,8 +37,10 @@ class Probe:
         ros.init(args=[], domain_id=domain)
         self.node = ros.Node("teleop_probe")
         self.got = {name: [] for name in (topics.BOOM_COMMAND, topics.STICK_COMMAND,
-                                          topics.PAYLOAD_MASS, topics.SIM_RESET)}
-        for name in (topics.BOOM_COMMAND, topics.STICK_COMMAND, topics.PAYLOAD_MASS):
+                                          topics.SWING_COMMAND, topics.PAYLOAD_MASS,
+                                          topics.SIM_RESET)}
+        for name in (topics.BOOM_COMMAND, topics.STICK_COMMAND, topics.SWING_COMMAND,
+                     topics.PAYLOAD_MASS):
             self.node.create_subscription(
                 std_msgs.msg.Float64, name,
                 lambda m, name=name: self.got[name].append((time.monotonic(), m.data)),
@@ -76,7 +78,7 @@ def probe(request):
 @pytest.fixture
 def teleop(probe):
     proc = _start_teleop(probe.domain, "boom_scale:=0.8", "stick_scale:=0.6",
-                         "key_timeout:=0.3", "rate_hz:=20.0", "payload_mass:=4200.0")
+                         "swing_scale:=0.7", "key_timeout:=0.3", "rate_hz:=20.0", "payload_mass:=4200.0")
     yield proc
     if proc.poll() is None:
         proc.kill()
@@ -98,16 +100,18 @@ def _wait_matched(probe, teleop):
     and a stop are sent until both circuits' messages arrive here.
     """
     probe.spin_until(lambda: all(probe.node.count_publishers(t) >= 1 for t in (
-        topics.BOOM_COMMAND, topics.STICK_COMMAND, topics.PAYLOAD_MASS, topics.SIM_RESET)),
-        "the teleop's publishers")
+        topics.BOOM_COMMAND, topics.STICK_COMMAND, topics.SWING_COMMAND, topics.PAYLOAD_MASS,
+        topics.SIM_RESET)), "the teleop's publishers")
     boom, stick = probe.got[topics.BOOM_COMMAND], probe.got[topics.STICK_COMMAND]
+    swing = probe.got[topics.SWING_COMMAND]
     end = time.monotonic() + TIMEOUT
-    while not (boom and stick):
+    while not (boom and stick and swing):
         assert time.monotonic() < end, "no command arrived from the teleop"
         _send(teleop, "j\n")
         probe.spin_for(0.05)
     _send(teleop, "k\n")
-    probe.spin_until(lambda: boom[-1][1] == 0.0 and stick[-1][1] == 0.0, "the warm-up stop")
+    probe.spin_until(lambda: boom[-1][1] == 0.0 and stick[-1][1] == 0.0
+                     and swing[-1][1] == 0.0, "the warm-up stop")
     probe.spin_for(0.2)
     for got in probe.got.values():
         got.clear()
@@ -132,6 +136,33 @@ def test_held_key_streams_the_command_and_release_returns_it_to_zero(probe, tele
     assert zero_at - last_send >= 0.29  # not before the deadman time (0.3 s)
     stick = [v for _, v in probe.got[topics.STICK_COMMAND]]
     assert len(stick) == len(values) and set(stick) == {0.0}
+    swing = [v for _, v in probe.got[topics.SWING_COMMAND]]
+    assert len(swing) == len(values) and set(swing) == {0.0}
+
+
+def test_swing_keys_stream_the_swing_command_and_release_returns_it_to_zero(probe, teleop):
+    _wait_matched(probe, teleop)
+    swing = probe.got[topics.SWING_COMMAND]
+    # hold "h" (swing left, > 0) for 0.6 s, then ";" (right) for 0.3 s, then release
+    for key, seconds in (("h", 0.6), (";", 0.3)):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            last_send = time.monotonic()
+            _send(teleop, key + "\n")
+            probe.spin_for(0.05)
+    probe.spin_until(lambda: swing and swing[-1][1] == 0.0, "the zero swing after release")
+    probe.spin_for(0.5)  # idle: nothing more
+    values = [v for _, v in swing]
+    assert values[-1] == 0.0 and values.count(0.0) == 1, values
+    left = [v for v in values if v > 0]
+    right = [v for v in values if v < 0]
+    assert len(left) >= 5 and all(v == pytest.approx(0.7) for v in left)
+    assert right and all(v == pytest.approx(-0.7) for v in right)
+    assert values.index(right[0]) > values.index(left[-1])  # left, then right
+    assert swing[-1][0] - last_send >= 0.29  # not before the deadman time
+    for circuit in (topics.BOOM_COMMAND, topics.STICK_COMMAND):
+        arm = [v for _, v in probe.got[circuit]]
+        assert len(arm) == len(values) and set(arm) == {0.0}, circuit
 
 
 def test_stick_and_diagonal_keys_command_both_circuits(probe, teleop):

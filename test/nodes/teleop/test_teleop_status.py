@@ -8,7 +8,8 @@ from loglo_ros.nodes.teleop.status import JoyConfig, JoyMapper, StatusBoard, in_
 
 
 def _line(board, now, **kw):
-    args = dict(boom_scale=0.5, stick_scale=0.6, boom=0.5, stick=0.0)
+    args = dict(boom_scale=0.5, stick_scale=0.6, swing_scale=0.7, boom=0.5, stick=0.0,
+                swing=-0.35)
     args.update(kw)
     return board.line(now, **args)
 
@@ -23,7 +24,7 @@ def test_status_line_shows_scales_commands_and_what_the_topics_said():
     b.update("guard", "limit", 10.0)
     b.update("guard_scaling", 0.4, 10.0)
     line = _line(b, 10.5)
-    for part in ("scale b0.50 s0.60", "sent b+0.50 s+0.00", "tilt +1.50deg", "Mf 123kNm",
+    for part in ("scale b0.50 s0.60 w0.70", "sent b+0.50 s+0.00 w-0.35", "tilt +1.50deg", "Mf 123kNm",
                  "-Mr 870kNm", "monitor warning", "tip in 1.2s", "guard limit x0.40"):
         assert part in line, (part, line)
 
@@ -91,37 +92,61 @@ def test_joystick_moves_only_while_the_deadman_is_held_and_sends_one_zero_on_rel
     j.joy(*_joy(axes=[(1, 1.0), (4, -0.5)]), now=0.0)       # no deadman: nothing
     assert j.tick(0.0) is None
     j.joy(*_joy(buttons=[4], axes=[(1, 1.0), (4, -0.5)]), now=0.1)
-    assert j.tick(0.1) == pytest.approx((0.5, -0.25))
+    assert j.tick(0.1) == pytest.approx((0.5, -0.25, 0.0))
     j.joy(*_joy(buttons=[4, 5], axes=[(1, 1.0), (4, -0.5)]), now=0.2)   # turbo
-    assert j.tick(0.2) == pytest.approx((1.0, -0.5))
+    assert j.tick(0.2) == pytest.approx((1.0, -0.5, 0.0))
     j.joy(*_joy(axes=[(1, 1.0)]), now=0.3)                    # deadman released
-    assert j.tick(0.3) == (0.0, 0.0)
+    assert j.tick(0.3) == (0.0, 0.0, 0.0)
     assert j.tick(0.35) is None
+
+
+def test_joystick_swing_axis_swings_with_the_deadman_and_zeroes_on_release():
+    # the left stick's horizontal axis (0, pushed left > 0) swings the boom to the left
+    j = JoyMapper(JoyConfig(scale_swing=0.4, scale_turbo_swing=0.9), timeout=0.3)
+    j.joy(*_joy(axes=[(0, 1.0)]), now=0.0)                    # no deadman: nothing
+    assert j.tick(0.0) is None
+    j.joy(*_joy(buttons=[4], axes=[(0, 1.0)]), now=0.1)
+    assert j.tick(0.1) == pytest.approx((0.0, 0.0, 0.4))
+    j.joy(*_joy(buttons=[4], axes=[(0, -2.0)]), now=0.15)      # clamped to the unit axis
+    assert j.tick(0.15) == pytest.approx((0.0, 0.0, -0.4))
+    j.joy(*_joy(buttons=[4, 5], axes=[(0, -0.5), (1, 0.5)]), now=0.2)   # turbo, with boom
+    assert j.tick(0.2) == pytest.approx((0.5, 0.0, -0.45))
+    j.joy(*_joy(axes=[(0, -0.5)]), now=0.3)                    # released: one zero
+    assert j.tick(0.3) == (0.0, 0.0, 0.0)
+    assert j.tick(0.35) is None
+    j.joy(*_joy(buttons=[4], axes=[(0, 0.04)]), now=0.4)       # within the deadzone
+    assert j.tick(0.4) == (0.0, 0.0, 0.0)
 
 
 def test_joystick_silence_with_the_deadman_held_returns_to_zero():
     j = JoyMapper(JoyConfig(), timeout=0.3)
     j.joy(*_joy(buttons=[4], axes=[(1, -0.8)]), now=0.0)
-    assert j.tick(0.2) == pytest.approx((-0.4, 0.0))
-    assert j.tick(0.31) == (0.0, 0.0)
+    assert j.tick(0.2) == pytest.approx((-0.4, 0.0, 0.0))
+    assert j.tick(0.31) == (0.0, 0.0, 0.0)
     assert j.tick(0.4) is None
 
 
 def test_joystick_deadzone_short_messages_and_nan_are_neutral():
     j = JoyMapper(JoyConfig(deadzone=0.1), timeout=0.3)
     j.joy([0.0, 0.05, 0.0, 0.0, math.nan], [0, 0, 0, 0, 1], now=0.0)
-    assert j.tick(0.0) == (0.0, 0.0)
-    j.joy([0.3], [0, 0, 0, 0, 1], now=0.1)                    # axis 4 missing
-    assert j.tick(0.1) == (0.0, 0.0)
+    assert j.tick(0.0) == (0.0, 0.0, 0.0)
+    j.joy([0.3], [0, 0, 0, 0, 1], now=0.1)        # axes 1 and 4 missing: boom, stick 0
+    assert j.tick(0.1) == pytest.approx((0.0, 0.0, 0.15))   # axis 0, the swing, 0.5 x 0.3
     j.joy([], [], now=0.2)                                    # no buttons: released
-    assert j.tick(0.2) == (0.0, 0.0) and j.tick(0.25) is None
+    assert j.tick(0.2) == (0.0, 0.0, 0.0) and j.tick(0.25) is None
 
 
 @pytest.mark.parametrize("kw,name", [({"enable_button": -1}, "enable_button"),
                                      ({"enable_turbo_button": 4}, "enable_turbo_button"),
                                      ({"scale_boom": 1.5}, "scale_boom"),
                                      ({"deadzone": 1.0}, "deadzone"),
-                                     ({"axis_stick": 1.0}, "axis_stick")])
+                                     ({"axis_stick": 1.0}, "axis_stick"),
+                                     ({"axis_swing": -1}, "axis_swing"),
+                                     ({"scale_swing": 0.0}, "scale_swing"),
+                                     ({"scale_turbo_swing": 2.0}, "scale_turbo_swing"),
+                                     ({"axis_swing": 1}, "axis_boom, axis_swing"),
+                                     ({"axis_swing": 4}, "axis_stick, axis_swing"),
+                                     ({"axis_stick": 1}, "axis_boom, axis_stick")])
 def test_joy_config_names_the_bad_parameter(kw, name):
     with pytest.raises(ValueError, match=name):
         JoyConfig(**kw)

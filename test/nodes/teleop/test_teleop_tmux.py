@@ -73,16 +73,16 @@ def _wait_screen(rec, session, pattern, timeout=30.0, keys=None):
 
 def test_the_status_line_shows_the_machine_and_the_commands_sent(teleop_session):
     rec, session, procs = teleop_session
-    _wait_screen(rec, session, r"Moving the boom and stick")
+    _wait_screen(rec, session, r"Moving the boom, stick and swing")
     # the status line, fed by the monitor's topics
     m, screen = _wait_screen(rec, session,
-                             r"keys \| scale b0\.50 s0\.50 \| sent b\+0\.00 s\+0\.00 \| "
+                             r"keys \| scale b0\.50 s0\.50 w0\.50 \| sent b\+0\.00 s\+0\.00 w\+0\.00 \| "
                              r"tilt \+0\.00deg \| Mf (\d+)kNm \| -Mr (\d+)kNm \| "
                              r"monitor (stable|warning)")
     assert int(m.group(1)) > 0 and int(m.group(2)) > 0
     q0 = rec.values("/joint_states").v[-1][0][1]
     # hold "i" (boom up): the keys repeat as a held key does, the line shows what is sent
-    m, screen = _wait_screen(rec, session, r"sent b\+0\.50 s\+0\.00", keys="iii")
+    m, screen = _wait_screen(rec, session, r"sent b\+0\.50 s\+0\.00 w\+0\.00", keys="iii")
     _wait_screen(rec, session, r"sent b\+0\.50", keys="iii")
     end = time.monotonic() + 1.5
     while time.monotonic() < end:
@@ -92,11 +92,15 @@ def test_the_status_line_shows_the_machine_and_the_commands_sent(teleop_session)
             ros.spin_once(rec, timeout_sec=0.01)
     assert rec.values("/joint_states").v[-1][0][1] > q0 + 0.005, "the boom did not rise"
     # released: back to zero on the same line (updated in place: one status line on screen)
-    _, screen = _wait_screen(rec, session, r"sent b\+0\.00 s\+0\.00")
+    _, screen = _wait_screen(rec, session, r"sent b\+0\.00 s\+0\.00 w\+0\.00")
+    # the swing key "h" swings left (> 0): the line shows the swing sent (";", which tmux
+    # reads as its command separator, is covered by the pipe test in test_teleop_node.py)
+    _wait_screen(rec, session, r"sent b\+0\.00 s\+0\.00 w\+0\.50", keys="hhh")
+    _wait_screen(rec, session, r"sent b\+0\.00 s\+0\.00 w\+0\.00")
     assert len([ln for ln in screen.splitlines() if "| scale " in ln]) == 1, screen
     # the speed keys change the scales shown
     _tmux("send-keys", "-t", session, "-l", "q")
-    _wait_screen(rec, session, r"scale b0\.55 s0\.55")
+    _wait_screen(rec, session, r"scale b0\.55 s0\.55 w0\.55")
     # a quiet monitor: its latched state last changed seconds ago, and it still reads
     # (the margins beat for it), for longer than the line's 1 s staleness
     end = time.monotonic() + 2.5
@@ -108,4 +112,4 @@ def test_the_status_line_shows_the_machine_and_the_commands_sent(teleop_session)
     _wait_screen(rec, session, r"Mf \? \| -Mr \? \| monitor \? \|", timeout=10.0)
     # Ctrl-C quits cleanly: the shell's "sleep 30" follows, the status line is left behind
     _tmux("send-keys", "-t", session, "C-c")
-    _wait_screen(rec, session, r"scale b0\.55 s0\.55[^\n]*\n")
+    _wait_screen(rec, session, r"scale b0\.55 s0\.55 w0\.55[^\n]*\n")
