@@ -26,3 +26,10 @@
     # At the end send neutral commands and exit (false: idle). Run-time change: when the
     # node restarts.
     exit_at_end: true
+    # Play a scenario that swings or stands on a cross slope (commands.swing, triggers'
+    # commands.swing, initial.swing_deg, cross_slope_deg): sim_node must run the 3D model.
+    # By default such a scenario is refused, because the planar sim_node ignores
+    # swing/valve_command and would play a different machine. The player publishes
+    # swing/valve_command in every case (neutral without a schedule); the initial swing and
+    # cross slope are the simulator's to set. Run-time change: when the node restarts.
+    allow_swing: false

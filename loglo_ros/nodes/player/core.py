@@ -4,7 +4,9 @@ The scenario file is read by :func:`loglo_ros.model.scenario.load_scenario` and 
 trigger conditions are evaluated by :meth:`loglo_ros.model.scenario.Trigger.margin`, the
 same code the offline runner uses; this module only sequences them against live samples:
 
-- valve commands follow the scenario's schedules (circuits without one stay neutral);
+- valve commands follow the scenario's schedules, one per valve of
+  :data:`~loglo_ros.model.scenario.VALVES` (boom, stick and the 3D model's swing; a valve
+  without one stays neutral);
 - a trigger fires once, at the first observed sample where all its conditions hold (and,
   with ``after``, once the trigger it names has fired, at an earlier sample); its
   command schedules (times relative to firing) replace the circuit's schedule from then on,
@@ -23,14 +25,14 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from ...errors import ConfigError
-from ...model.scenario import CIRCUITS, Scenario, Schedule, Trigger, planar_only
+from ...model.scenario import VALVES, Scenario, Schedule, Trigger, planar_only
 
 
 @dataclass(frozen=True)
 class Step:
     """What the player does at one instant.
 
-    ``commands``: spool command per circuit in [-1, 1]; ``payload_mass``: a new payload (kg)
+    ``commands``: spool command per valve of ``VALVES`` (boom, stick, swing) in [-1, 1]; ``payload_mass``: a new payload (kg)
     to publish now, or None; ``fired``: names of triggers and payload events that fired at
     this instant; ``done``: the scenario's duration has elapsed.
     """
@@ -42,34 +44,47 @@ class Step:
     done: bool
 
 
-def check_playable(scenario: Scenario) -> None:
+def check_playable(scenario: Scenario, *, allow_swing: bool = False) -> None:
     """Raise ConfigError unless the scenario drives the arm by valve commands.
 
     The live simulator takes valve commands; kinematic scenarios (``hydraulics: false`` with
-    ``arm:`` trajectories) only run offline.
+    ``arm:`` trajectories) only run offline. A scenario of the 3D model (it swings or stands
+    on a cross slope, :func:`~loglo_ros.model.scenario.planar_only`) is refused too unless
+    ``allow_swing``: the player itself plays the swing schedule, but a planar sim_node would
+    ignore it (the player's ``allow_swing`` parameter: sim_node must run the 3D model).
     """
     if not scenario.hydraulics or scenario.arm or any(tr.arm for tr in scenario.triggers):
         raise ConfigError("the scenario player plays valve commands; this scenario uses joint "
                           "trajectories (hydraulics: false), which only the offline runner "
                           "(loglo-ros scenario run) can play", file=scenario.file,
                           key="hydraulics")
-    planar_only(scenario, "the live simulator (sim_node)")
+    if allow_swing:
+        return
+    try:
+        planar_only(scenario, "the live simulator (sim_node)")
+    except ConfigError as e:
+        raise ConfigError(f"{e.rule}; when sim_node runs the 3D model, set the player's "
+                          f"allow_swing:=true", file=e.file, key=e.key, line=e.line) from None
 
 
 @dataclass
 class PlayerCore:
-    """Sequencer of one scenario run; times are scenario seconds since the start."""
+    """Sequencer of one scenario run; times are scenario seconds since the start.
+
+    ``allow_swing``: accept a scenario of the 3D model (see :func:`check_playable`).
+    """
 
     scenario: Scenario
+    allow_swing: bool = False
     schedules: dict[str, Schedule] = field(init=False)
     fired_triggers: list[tuple[float, str]] = field(init=False, default_factory=list)
     fired_payloads: int = field(init=False, default=0)
     missing: set[str] = field(init=False, default_factory=set)
 
     def __post_init__(self) -> None:
-        check_playable(self.scenario)
+        check_playable(self.scenario, allow_swing=self.allow_swing)
         self.schedules = {c: self.scenario.commands.get(c, Schedule.constant(0.0))
-                          for c in CIRCUITS}
+                          for c in VALVES}
         self._pending: list[Trigger] = list(self.scenario.triggers)
         self._payload: float | None = None
 
@@ -136,7 +151,7 @@ class PlayerCore:
             fired += self.observe(t, signals)
         payload, self._payload = self._payload, None
         done = t >= self.scenario.duration
-        cmds = {c: 0.0 for c in CIRCUITS} if done else self.commands_at(t)
+        cmds = {c: 0.0 for c in VALVES} if done else self.commands_at(t)
         return Step(t, cmds, payload, tuple(fired), done)
 
     @property

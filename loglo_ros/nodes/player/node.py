@@ -1,7 +1,9 @@
 """scenario_player: plays a scenario file on the command topics.
 
-Publishes the scenario's valve command schedule on ``boom/valve_command`` and
-``stick/valve_command``, its payload events and triggered payload changes on
+Publishes the scenario's valve command schedule on ``boom/valve_command``,
+``stick/valve_command`` and ``swing/valve_command`` (neutral when the scenario has no swing
+schedule; a scenario of the 3D model is refused unless ``allow_swing``: sim_node must then run
+the 3D model), its payload events and triggered payload changes on
 ``payload_mass``, and evaluates its state triggers on the ``joint_states`` it receives
 (plus ``tipover/front_margin`` / ``tipover/rear_margin`` for the ``moment_front`` /
 ``moment_rear`` signals). The scenario file is read and the triggers are evaluated by
@@ -49,7 +51,7 @@ class ScenarioPlayer(ros.Node):
         self.use_sim_time = bool(v.use_sim_time)
         self.time = TimeBase(v.speed, sim_time=self.use_sim_time)
         self.scenario = load_scenario(scenario_file(v.scenario))
-        self.core = PlayerCore(self.scenario)
+        self.core = PlayerCore(self.scenario, allow_swing=bool(v.allow_swing))
         self.finished = False
         self._playing = False
         self._wait_since = time.monotonic()
@@ -65,6 +67,7 @@ class ScenarioPlayer(ros.Node):
 
         self.pub_boom = pub(tp.BOOM_COMMAND)
         self.pub_stick = pub(tp.STICK_COMMAND)
+        self.pub_swing = pub(tp.SWING_COMMAND)
         self.pub_payload = pub(tp.PAYLOAD_MASS)
         sub(sensor_msgs.msg.JointState, tp.JOINT_STATES, self._on_joint_state)
         sub(std_msgs.msg.Float64, tp.FRONT_MARGIN, self._on_front)
@@ -169,6 +172,7 @@ class ScenarioPlayer(ros.Node):
         f64 = std_msgs.msg.Float64
         self.pub_boom.publish(f64(data=step.commands["boom"]))
         self.pub_stick.publish(f64(data=step.commands["stick"]))
+        self.pub_swing.publish(f64(data=step.commands["swing"]))
         if step.payload_mass is not None:
             self.pub_payload.publish(f64(data=step.payload_mass))
             self.get_logger().info(f"payload {step.payload_mass:g} kg at t = {step.t:.3f} s")

@@ -39,4 +39,12 @@ SCENARIO_PLAYER = Schema("scenario_player", (
           "topics."),
     Param("exit_at_end", True, "at the end send neutral commands and exit (false: idle)",
           when=When.RESTART),
+    Param("allow_swing", False, "play scenarios of the 3D model (a swing schedule, "
+          "initial swing, cross slope); sim_node must run the 3D model", when=When.RESTART,
+          note="Play a scenario that swings or stands on a cross slope (commands.swing, "
+          "triggers' commands.swing, initial.swing_deg, cross_slope_deg): sim_node must run "
+          "the 3D model. By default such a scenario is refused, because the planar sim_node "
+          "ignores swing/valve_command and would play a different machine. The player "
+          "publishes swing/valve_command in every case (neutral without a schedule); the "
+          "initial swing and cross slope are the simulator's to set."),
 ))
