@@ -32,7 +32,8 @@ from ...model.scenario import VALVES, Scenario, Schedule, Trigger, planar_only
 class Step:
     """What the player does at one instant.
 
-    ``commands``: spool command per valve of ``VALVES`` (boom, stick, swing) in [-1, 1]; ``payload_mass``: a new payload (kg)
+    ``commands``: spool command per valve of ``VALVES`` (boom, stick, swing) in [-1, 1];
+    ``payload_mass``: a new payload (kg)
     to publish now, or None; ``fired``: names of triggers and payload events that fired at
     this instant; ``done``: the scenario's duration has elapsed.
     """

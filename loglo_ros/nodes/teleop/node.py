@@ -2,7 +2,8 @@
 
 Publishes ``boom/valve_command``, ``stick/valve_command`` and ``swing/valve_command``
 (std_msgs/Float64, spool commands in [-1, 1]; the swing's is for the 3D model and follows the
-same rules: re-published at ``rate_hz`` while held, one zero on release or deadman), ``payload_mass`` (std_msgs/Float64, kg) on the pick/drop keys and
+same rules: re-published at ``rate_hz`` while held, one zero on release or deadman),
+``payload_mass`` (std_msgs/Float64, kg) on the pick/drop keys and
 ``sim/reset`` (std_msgs/Empty). The key bindings and the deadman live in
 :mod:`loglo_ros.nodes.teleop.keys`; this module only wires them to the topics.
 

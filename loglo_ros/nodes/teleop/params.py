@@ -28,8 +28,9 @@ UNIT_SCALE = Check("in (0, 1]", open_closed(0.0, 1.0), 0.0, 1.0)
 
 TELEOP_NODE = Schema("teleop_node", (
     "Parameters of teleop_node (loglo_ros.nodes.teleop.node): keyboard or joystick "
-    "teleoperation of the boom, stick and swing valves. ROS 2 params-file layout. Run it in its own terminal: `ros2 run "
-    "loglo_ros teleop_node --ros-args --params-file msg_config/teleop_node.yaml`."), (
+    "teleoperation of the boom, stick and swing valves. ROS 2 params-file layout. Run it in "
+    "its own terminal: `ros2 run loglo_ros teleop_node --ros-args --params-file "
+    "msg_config/teleop_node.yaml`."), (
     Param("key_timeout", 0.3, "deadman (s): no key for this long returns the command to zero",
           POSITIVE,
           note="Deadman (s): a motion command holds only while its key keeps repeating; "

@@ -70,8 +70,10 @@ class StatusBoard:
     def line(self, now: float, *, boom_scale: float, stick_scale: float, boom: float,
              stick: float, swing_scale: float, swing: float, mode: str = "keys",
              deadman: bool | None = None) -> str:
-        """The status line at ``now``: scales, commands sent (b boom, s stick, w swing), then
-        the machine's state."""
+        """The status line at ``now``: scales, commands sent, then the machine's state.
+
+        b boom, s stick, w swing.
+        """
         parts = [f"{mode}"]
         if deadman is not None:
             parts.append("DEADMAN" if deadman else "released")
@@ -201,8 +203,10 @@ class JoyMapper:
         self._cmd = (0.0, 0.0, 0.0)
 
     def tick(self, now: float) -> tuple[float, float, float] | None:
-        """(boom, stick, swing) to publish now, or None (idle: the deadman released, zero
-        sent)."""
+        """(boom, stick, swing) to publish now, or None.
+
+        None when idle: the deadman released and its one zero sent.
+        """
         if self.enabled and self._last is not None and now - self._last > self.timeout:
             self._release()
         if self.enabled:

@@ -78,7 +78,8 @@ def probe(request):
 @pytest.fixture
 def teleop(probe):
     proc = _start_teleop(probe.domain, "boom_scale:=0.8", "stick_scale:=0.6",
-                         "swing_scale:=0.7", "key_timeout:=0.3", "rate_hz:=20.0", "payload_mass:=4200.0")
+                         "swing_scale:=0.7", "key_timeout:=0.3", "rate_hz:=20.0",
+                         "payload_mass:=4200.0")
     yield proc
     if proc.poll() is None:
         proc.kill()

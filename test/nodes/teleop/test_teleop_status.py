@@ -24,8 +24,8 @@ def test_status_line_shows_scales_commands_and_what_the_topics_said():
     b.update("guard", "limit", 10.0)
     b.update("guard_scaling", 0.4, 10.0)
     line = _line(b, 10.5)
-    for part in ("scale b0.50 s0.60 w0.70", "sent b+0.50 s+0.00 w-0.35", "tilt +1.50deg", "Mf 123kNm",
-                 "-Mr 870kNm", "monitor warning", "tip in 1.2s", "guard limit x0.40"):
+    for part in ("scale b0.50 s0.60 w0.70", "sent b+0.50 s+0.00 w-0.35", "tilt +1.50deg",
+                 "Mf 123kNm", "-Mr 870kNm", "monitor warning", "tip in 1.2s", "guard limit x0.40"):
         assert part in line, (part, line)
 
 

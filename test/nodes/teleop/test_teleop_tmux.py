@@ -76,7 +76,8 @@ def test_the_status_line_shows_the_machine_and_the_commands_sent(teleop_session)
     _wait_screen(rec, session, r"Moving the boom, stick and swing")
     # the status line, fed by the monitor's topics
     m, screen = _wait_screen(rec, session,
-                             r"keys \| scale b0\.50 s0\.50 w0\.50 \| sent b\+0\.00 s\+0\.00 w\+0\.00 \| "
+                             r"keys \| scale b0\.50 s0\.50 w0\.50 \| "
+                             r"sent b\+0\.00 s\+0\.00 w\+0\.00 \| "
                              r"tilt \+0\.00deg \| Mf (\d+)kNm \| -Mr (\d+)kNm \| "
                              r"monitor (stable|warning)")
     assert int(m.group(1)) > 0 and int(m.group(2)) > 0
