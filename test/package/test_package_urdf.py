@@ -2,8 +2,7 @@
 
 The forward kinematics here is an independent reading of the URDF (xml.etree + numpy), checked
 against the paper's planar formulas (frame 3 at the boom pivot d3 above the ground, boom a4,
-stick a5, Table II centres of mass in the distal DH frames 4 and 5) and, for the swing and the
-track footprint, against the machine file's ``swing`` and ``footprint`` sections.
+stick a5, Table II centres of mass in the distal DH frames 4 and 5).
 """
 
 import math
@@ -106,8 +105,8 @@ def _xz(T, point=(0.0, 0.0, 0.0)):
 def test_urdf_is_a_tree_rooted_at_base_footprint(robot):
     joints = _joints(robot)
     links = [lk.get("name") for lk in robot.findall("link")]
-    assert sorted(links) == sorted(["base_footprint", "base_link", "upper_link", "boom_link",
-                                    "stick_link", "grapple_link"])
+    assert sorted(links) == sorted(["base_footprint", "base_link", "boom_link", "stick_link",
+                                    "grapple_link"])
     children = [j["child"] for j in joints.values()]
     assert len(children) == len(set(children)), "a link has two parents"
     assert set(links) - set(children) == {"base_footprint"}
@@ -115,8 +114,7 @@ def test_urdf_is_a_tree_rooted_at_base_footprint(robot):
         assert j["parent"] in links and j["child"] in links
     assert {n: (j["parent"], j["child"]) for n, j in joints.items()} == {
         "base_tilt": ("base_footprint", "base_link"),
-        "swing": ("base_link", "upper_link"),
-        "boom": ("upper_link", "boom_link"),
+        "boom": ("base_link", "boom_link"),
         "stick": ("boom_link", "stick_link"),
         "grapple": ("stick_link", "grapple_link"),
     }
@@ -124,23 +122,18 @@ def test_urdf_is_a_tree_rooted_at_base_footprint(robot):
 
 def test_non_fixed_joint_names_equal_the_joint_states_names(robot):
     moving = {j.get("name") for j in robot.findall("joint") if j.get("type") != "fixed"}
-    assert moving == set(topics.JOINT_NAMES) | {topics.SWING_JOINT}
-    assert moving == {"base_tilt", "swing", "boom", "stick"}
+    assert moving == set(topics.JOINT_NAMES) == {"base_tilt", "boom", "stick"}
 
 
 def test_frame_names_match_the_topic_module(robot):
     links = {lk.get("name") for lk in robot.findall("link")}
-    assert {topics.FOOTPRINT_FRAME, topics.BASE_FRAME, topics.UPPER_FRAME, topics.BOOM_FRAME,
-            topics.STICK_FRAME, topics.GRAPPLE_FRAME} == links
+    assert {topics.FOOTPRINT_FRAME, topics.BASE_FRAME, topics.BOOM_FRAME, topics.STICK_FRAME,
+            topics.GRAPPLE_FRAME} == links
 
 
 def test_chain_lengths_equal_the_machine_geometry(robot, machine):
     joints = _joints(robot)
-    # at swing 0 the boom pivot is d3 above the footprint origin, whatever the swing joint's
-    # own placement (checked in test_swing_joint_...)
-    pivot = joints["swing"]["T"] @ joints["boom"]["T"]
-    assert pivot[:3, 3] == pytest.approx([0.0, 0.0, machine.d3])
-    assert pivot[:3, :3] == pytest.approx(np.eye(3))
+    assert joints["boom"]["T"][:3, 3] == pytest.approx([0.0, 0.0, machine.d3])
     assert joints["stick"]["T"][:3, 3] == pytest.approx([machine.a4, 0.0, 0.0])
     assert joints["grapple"]["T"][:3, 3] == pytest.approx([machine.a5, 0.0, 0.0])
     assert joints["base_tilt"]["T"][:3, 3] == pytest.approx([0.0, 0.0, 0.0])
@@ -191,19 +184,14 @@ def test_centres_of_mass_equal_table_ii_in_frames_3_4_5(robot, machine):
         pivot = np.array([0.0, machine.d3])          # frame 3 origin in the ground frame
         frame4 = pivot + rot2(q4) @ [machine.a4, 0.0]  # distal end of the boom
         frame5 = frame4 + rot2(q4 + q5) @ [machine.a5, 0.0]
-        # the paper's base is the carriage (base_link) and the upper structure (upper_link)
-        sw = machine.swing
-        carriage, upper = com("base_link"), com("upper_link")
-        assert carriage == pytest.approx(pivot + sw.carriage_cg[:2], abs=1e-9)
-        assert upper == pytest.approx(pivot + sw.upper.cg[:2], abs=1e-9)
-        whole = (sw.carriage_mass * carriage + sw.upper.mass * upper) / machine.base.mass
-        assert whole == pytest.approx(pivot + machine.base.cg, abs=1e-9)
+        assert com("base_link") == pytest.approx(pivot + machine.base.cg, abs=1e-9)
         assert com("boom_link") == pytest.approx(frame4 + rot2(q4) @ machine.boom.cg, abs=1e-9)
         assert com("stick_link") == pytest.approx(
             frame5 + rot2(q4 + q5) @ machine.stick.cg, abs=1e-9)
 
 
-@pytest.mark.parametrize(("link", "part"), [("boom_link", "boom"), ("stick_link", "stick")])
+@pytest.mark.parametrize(("link", "part"), [
+    ("base_link", "base"), ("boom_link", "boom"), ("stick_link", "stick")])
 def test_inertials_equal_the_machine_file(robot, machine, link, part):
     data = getattr(machine, part)
     (elem,) = [lk for lk in robot.findall("link") if lk.get("name") == link]
@@ -217,124 +205,6 @@ def test_inertials_equal_the_machine_file(robot, machine, link, part):
     ixx, iyy, izz = i["ixx"], i["iyy"], i["izz"]
     assert min(ixx, iyy, izz) > 0.0
     assert ixx + iyy >= izz and iyy + izz >= ixx and izz + ixx >= iyy  # physical tensor
-
-
-#: frame 3 (x3 forward, y3 up, z3 right) -> ROS (x forward, y left, z up): columns are the
-#: frame-3 axes in ROS coordinates
-FRAME3_TO_ROS = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
-
-
-def _inertial(robot, link):
-    (elem,) = [lk for lk in robot.findall("link") if lk.get("name") == link]
-    inertial = elem.find("inertial")
-    assert inertial is not None, f"{link} has no inertial"
-    i = {k: float(v) for k, v in inertial.find("inertia").attrib.items()}
-    tensor = np.array([[i["ixx"], i["ixy"], i["ixz"]], [i["ixy"], i["iyy"], i["iyz"]],
-                       [i["ixz"], i["iyz"], i["izz"]]])
-    return float(inertial.find("mass").get("value")), tensor
-
-
-def _physical(tensor):
-    ev = np.linalg.eigvalsh(tensor)
-    assert ev.min() > 0.0
-    a, b, c = sorted(ev)
-    assert a + b >= c - 1e-9   # triangle inequality of a rigid body's principal moments
-
-
-def test_base_and_upper_structure_inertials_are_the_machine_files_split_of_the_base(
-        robot, machine):
-    sw = machine.swing
-    m_c, i_c = _inertial(robot, "base_link")
-    m_u, i_u = _inertial(robot, "upper_link")
-    assert m_c == pytest.approx(sw.carriage_mass) and m_u == pytest.approx(sw.upper.mass)
-    assert m_c + m_u == pytest.approx(machine.base.mass)
-    # the upper structure's tensor is the machine file's (frame-3 axes) turned into ROS axes
-    assert i_u == pytest.approx(FRAME3_TO_ROS @ np.array(sw.upper.inertia) @ FRAME3_TO_ROS.T)
-    # the carriage's: roll (x), the planar inertia about the arm plane's normal (y), yaw (z)
-    assert np.diag(i_c) == pytest.approx([sw.carriage_ixx, sw.carriage_izz, sw.carriage_iyy])
-    assert i_c[0, 1] == i_c[0, 2] == i_c[1, 2] == 0.0
-    _physical(i_c)
-    _physical(i_u)
-
-
-def test_swing_joint_is_vertical_on_the_machine_files_swing_axis(robot, machine):
-    joints = _joints(robot)
-    sw = joints["swing"]
-    assert sw["type"] == "revolute"
-    assert (sw["parent"], sw["child"]) == (topics.BASE_FRAME, topics.UPPER_FRAME)
-    # about the carriage's vertical axis, > 0 counter-clockwise seen from above
-    assert sw["axis"] == pytest.approx([0.0, 0.0, 1.0])
-    assert sw["T"][:3, :3] == pytest.approx(np.eye(3))
-    # the axis pierces frame 3's x3-z3 plane at swing.axis = (x3, z3); frame 3 is the boom
-    # pivot, d3 above the footprint origin at swing 0; ROS y = -z3
-    x3, z3 = machine.swing.axis
-    assert sw["T"][:3, 3] == pytest.approx([x3, -z3, machine.d3])
-    assert (x3, z3) == (-1.5, 0.0)   # the machine file: 1.5 m behind the boom pivot
-    lim = sw["limit"]
-    assert float(lim.get("lower")) == pytest.approx(-math.pi, abs=1e-6)
-    assert float(lim.get("upper")) == pytest.approx(math.pi, abs=1e-6)
-    drive, hyd = machine.swing.drive, machine.hydraulics
-    torque = drive.efficiency * drive.displacement_at_axis * hyd.P_relief
-    assert float(lim.get("effort")) == pytest.approx(torque, rel=1e-3)
-    assert float(lim.get("velocity")) == pytest.approx(
-        hyd.Q_pump / drive.displacement_at_axis, rel=0.01)
-
-
-@pytest.mark.parametrize("psi", [0.0, math.pi / 2, -0.7, 3.0])
-def test_swinging_turns_boom_and_stick_about_the_swing_axis(robot, machine, psi):
-    q4, q5 = 0.3, -1.2
-    rest = fk(robot, {"boom": q4, "stick": q5})
-    swung = fk(robot, {"swing": psi, "boom": q4, "stick": q5})
-    x3, z3 = machine.swing.axis
-    axis = np.array([x3, -z3, 0.0])
-    for link in ("upper_link", "boom_link", "stick_link", "grapple_link"):
-        p0, p1 = rest[link][:3, 3], swung[link][:3, 3]
-        expected = axis + _rot((0, 0, 1), psi) @ (p0 - axis)
-        assert p1 == pytest.approx(expected, abs=1e-9), link
-    # the carriage (and its footprint) stays
-    assert swung["base_link"] == pytest.approx(rest["base_link"])
-    if psi == math.pi / 2:  # a quarter turn to the left: the tip is on the left (+y)
-        tip = swung["grapple_link"][:3, 3]
-        assert tip[1] == pytest.approx(planar_tip(machine, q4, q5)[0] - x3, abs=1e-9)
-
-
-def _visuals(robot, link):
-    (elem,) = [lk for lk in robot.findall("link") if lk.get("name") == link]
-    out = {}
-    for v in elem.findall("visual"):
-        box = v.find("geometry/box")
-        if v.get("name") and box is not None:
-            out[v.get("name")] = (_floats(v.find("origin").get("xyz")), _floats(box.get("size")))
-    return out
-
-
-def test_track_footprint_visuals_have_the_machine_files_dimensions(robot, machine):
-    fp, edges = machine.footprint, machine.edges
-    vis = _visuals(robot, "base_link")
-    centre_x = 0.5 * (edges.front[0] + edges.rear[0])
-    for name, side in (("track_left", 1.0), ("track_right", -1.0)):
-        (x, y, z), (length, width, height) = vis[name]
-        assert (length, width) == pytest.approx((fp.track_length, fp.shoe_width))
-        assert (x, y) == pytest.approx((centre_x, side * fp.gauge / 2.0))
-        assert z == pytest.approx(height / 2.0)   # standing on the ground
-        # from the rear edge to the front edge
-        assert (x - length / 2.0, x + length / 2.0) == pytest.approx(
-            (edges.rear[0], edges.front[0]))
-    # the support polygon's outline on the ground: its centre lines are the tipping edges
-    half = fp.half_width
-    for name, at, along in (("support_front", (edges.front[0], 0.0), 1),
-                            ("support_rear", (edges.rear[0], 0.0), 1),
-                            ("support_left", (centre_x, half), 0),
-                            ("support_right", (centre_x, -half), 0)):
-        (x, y, z), size = vis[name]
-        assert (x, y) == pytest.approx(at), name
-        span = fp.track_length if along == 0 else 2.0 * half
-        assert size[along] == pytest.approx(span), name
-        assert z - size[2] / 2.0 == pytest.approx(0.0, abs=1e-12), name  # on the ground
-    # the outline's corners are the tracks' outer corners
-    assert half == pytest.approx(fp.gauge / 2.0 + fp.shoe_width / 2.0)
-    # none of them swings: the upper structure's visuals are on upper_link
-    assert not {"track_left", "track_right", "support_front"} & set(_visuals(robot, "upper_link"))
 
 
 def test_links_without_mass_in_the_paper_have_no_inertial(robot):

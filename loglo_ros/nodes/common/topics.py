@@ -20,14 +20,10 @@ QoS follows the house style (STYLE.md):
   depth 1 (``ClockQoS``); a reliable writer matches those readers and reliable ones too.
 
 Frames and /tf (RViz): the URDF (``urdf/loglo_loader.urdf``) is the tree
-``base_footprint -> base_link -> upper_link -> boom_link -> stick_link -> grapple_link`` with
-the joints ``base_tilt`` (revolute about +y at the ground point below the boom pivot),
-``swing`` (revolute about +z on the machine file's swing axis, 1.5 m behind the boom pivot:
-the upper structure on the carriage, > 0 the boom to the left), ``boom``, ``stick`` (revolute
-about -y) and ``grapple`` (fixed). ``robot_state_publisher`` turns ``joint_states`` into
-those transforms; the ``swing`` transform needs a ``swing`` entry in ``joint_states``
-(:data:`SWING_JOINT`), which the 3D simulator publishes (the planar one does not: without it
-robot_state_publisher leaves ``upper_link`` and the arm out of /tf). The simulator broadcasts only
+``base_footprint -> base_link -> boom_link -> stick_link -> grapple_link`` with the joints
+``base_tilt`` (revolute about +y at the ground point below the boom pivot), ``boom``,
+``stick`` (revolute about -y) and ``grapple`` (fixed). ``robot_state_publisher`` turns
+``joint_states`` into those transforms. The simulator broadcasts only
 ``world -> base_footprint`` (NOT ``world -> base_link``, which would give ``base_link`` two
 parents): the pose from :func:`footprint_pose`, which carries the slope and shifts the
 footprint so that the URDF's tilt about the footprint origin becomes a rotation about the
@@ -105,12 +101,8 @@ GUARD_ADVISED_BOOM = "guard/advised/boom/valve_command"
 GUARD_ADVISED_STICK = "guard/advised/stick/valve_command"
 JOY = "joy"
 
-# --- joint names (JointState.name of sim_node, in this order; the URDF's non-fixed joints
-# are these and SWING_JOINT) -------------------------------------------------------------
+# --- joint names (the URDF's non-fixed joints; JointState.name in this order) -------------
 JOINT_NAMES: tuple[str, ...] = ("base_tilt", "boom", "stick")
-#: The URDF's swing joint (between ``base_link`` and ``upper_link``), the JointState name the
-#: monitor reads the swing angle from (``swing_joint``).
-SWING_JOINT = "swing"
 
 # --- hydraulics/pressures layout -----------------------------------------------------------
 #: Element order of ``hydraulics/pressures`` (std_msgs/Float64MultiArray, Pa, gauge: the
@@ -124,7 +116,6 @@ PRESSURE_DIM_LABEL = ",".join(PRESSURE_LABELS)
 WORLD_FRAME = "world"
 FOOTPRINT_FRAME = "base_footprint"
 BASE_FRAME = "base_link"
-UPPER_FRAME = "upper_link"
 BOOM_FRAME = "boom_link"
 STICK_FRAME = "stick_link"
 GRAPPLE_FRAME = "grapple_link"
