@@ -100,9 +100,6 @@ class Prediction:
     ``peak_tilt``: rad, signed as base_tilt, the largest |tilt| reached. ``overturn``: the
     base goes over within the horizon. ``min_front_margin`` / ``min_rear_margin``: N m, the
     least M_f and -M_r over the horizon (> 0 stable, as the monitor publishes margins).
-    ``end_front_margin`` / ``end_rear_margin``: N m, M_f and -M_r at the end of the
-    simulated span (where the held commands leave the machine: a base that comes to rest
-    on the brink of an edge ends with little margin there, negative while still tipping).
     ``events``: the hybrid events of the predicted run (absolute times). ``horizon``: s, as
     asked; ``simulated``: s actually integrated (less once the answer cannot change: an
     overturn, both edges lifting).
@@ -119,8 +116,6 @@ class Prediction:
     events: tuple[HybridEvent, ...]
     horizon: float
     simulated: float
-    end_front_margin: float
-    end_rear_margin: float
 
 
 # -- validation ---------------------------------------------------------------------------
@@ -405,16 +400,13 @@ class Predictor:
             edge = "front" if ttf < ttr else "rear"
         else:   # both edges at once (both lift): the edge with the least margin
             edge = "front" if min_f <= min_r else "rear"
-        end_f, end_r = s.moment_front, -s.moment_rear
-        if not all(math.isfinite(v) for v in (peak, min_f, min_r, end_f, end_r)):
+        if not all(math.isfinite(v) for v in (peak, min_f, min_r)):
             raise IntegrationError(f"the prediction from t = {snap.t!r} s is not finite "
-                                   f"(peak tilt {peak!r}, margins {min_f!r}, {min_r!r}, "
-                                   f"at the end {end_f!r}, {end_r!r})")
+                                   f"(peak tilt {peak!r}, margins {min_f!r}, {min_r!r})")
         events = tuple(replace(e, t=e.t + snap.t) for e in run)
         return Prediction(time_to_tip=ttt, edge=edge, time_to_tip_front=ttf,
                           time_to_tip_rear=ttr, peak_tilt=float(peak),
                           overturn=snap.phase is Phase.OVERTURNED
                           or any(e.kind == "overturn" for e in run),
                           min_front_margin=float(min_f), min_rear_margin=float(min_r),
-                          events=events, horizon=h, simulated=t_sim,
-                          end_front_margin=float(end_f), end_rear_margin=float(end_r))
+                          events=events, horizon=h, simulated=t_sim)

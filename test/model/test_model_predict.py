@@ -188,10 +188,6 @@ def test_a_resting_pose_with_neutral_valves_predicts_no_tip_and_its_present_marg
     assert p.min_front_margin == pytest.approx(s.moment_front, rel=1e-3)
     assert p.min_rear_margin == pytest.approx(-s.moment_rear, rel=1e-3)
     assert p.min_front_margin <= s.moment_front and p.min_rear_margin <= -s.moment_rear
-    # ... and where the held commands leave it at the end of the horizon
-    assert p.end_front_margin == pytest.approx(s.moment_front, rel=1e-3)
-    assert p.end_rear_margin == pytest.approx(-s.moment_rear, rel=1e-3)
-    assert p.end_front_margin >= p.min_front_margin and p.end_rear_margin >= p.min_rear_margin
 
 
 def test_a_predicted_front_tip_has_a_front_margin_at_or_below_zero(machine, predictors):
@@ -201,8 +197,6 @@ def test_a_predicted_front_tip_has_a_front_margin_at_or_below_zero(machine, pred
     assert p.edge == "front" and 0.0 < p.time_to_tip < 2.0
     assert p.min_front_margin <= 0.0 < p.min_rear_margin
     assert p.peak_tilt > 0.0
-    # the held commands leave the base tipping over the front at the end: no margin there
-    assert p.end_front_margin <= 0.0 < p.end_rear_margin
 
 
 def test_a_snapshot_already_tipping_has_zero_time_to_tip(machine, predictors):

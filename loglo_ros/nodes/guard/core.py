@@ -5,11 +5,9 @@ the manner of the rated-capacity limiter of a loader crane (EN 12999): near the 
 through only the motions that increase the stability margin and slows or stops the others;
 when a tip has started it drives the recovery the paper describes (section 5: "the
 end-effector retracts back to regain the stability": curl the stick in, let the boom down)
-until the base is at rest, then hands the machine back, unless what the operator would get
-then predicts a tip (the base set down on the brink: the lowering of the boom stopped, and
-the stop tips it again); then it chooses a recovery again from the resting base. Without a
-live monitor it fails closed (neutral commands), except in a tip under way, which it goes
-on recovering (neutral in the middle of a tip lets it run on: paper case 2, 18 deg).
+until the base is at rest, then hands the machine back. Without a live monitor it fails
+closed (neutral commands), except in a tip under way, which it goes on recovering (neutral
+in the middle of a tip lets it run on: paper case 2, 18 deg).
 
 What is safe is decided by look-ahead: :class:`~loglo_ros.model.predict.Predictor` integrates
 the hybrid model from the present state over ``horizon`` seconds with a candidate pair of
@@ -96,19 +94,7 @@ class GuardConfig:
     but every command is scaled by ``override_scale`` (crane standards allow an override only
     at reduced speed, logged); ``utilisation_caution``: load utilisation (payload / rated
     load) from which only the motions that reduce it pass (0.9, as loader-crane limiters
-    warn at 90 %, SAE J159 at 92 % +/- 5 %); ``recovery_margin_weight`` rad: what a
-    recovery's cost adds to its predicted |peak tilt| per unit of margin level (module
-    docstring) by which the margin at the *end* of its prediction falls short of the
-    slow-down margin (:meth:`GuardCore._recovery_cost`): of two recoveries whose peaks
-    differ by less than about this much, the one that leaves the machine with margin is
-    driven, not the one that sets the base down on the brink of the edge (where the next
-    motion tips it again). 0.1 deg per level (a level is 50 kN m at the front) keeps the
-    peak tilt first, well below the 0.25 deg of ``replan_tilt``: on paper case 1 engaged
-    at onsets of 0.1-0.8 deg (replay.py, latency 0 and 0.15 s) every recovery chosen was
-    the same with 0.29, 0.57 and 1.15 deg per level as with none (the recoveries that end
-    with margin there peak degrees higher); it decides between recoveries of (nearly)
-    equal peaks, as from a base at rest (the hand-back, :meth:`step`), where they often all
-    predict none.
+    warn at 90 %, SAE J159 at 92 % +/- 5 %).
     """
 
     horizon: float = 2.0
@@ -127,7 +113,6 @@ class GuardConfig:
     override: bool = False
     override_scale: float = 0.3
     utilisation_caution: float = 0.9
-    recovery_margin_weight: float = math.radians(0.1)
 
     def __post_init__(self) -> None:
         for name in ("horizon", "tip_tilt", "tolerated_tilt", "rest_tilt", "rest_rate", "rest_time",
@@ -147,11 +132,6 @@ class GuardConfig:
             if not getattr(self, slow) > getattr(self, stop) >= 0.0:
                 raise ValueError(f"guard parameters {slow}, {stop}: need {slow} > {stop} >= 0 "
                                  f"N m, got {getattr(self, slow)!r}, {getattr(self, stop)!r}")
-        w = self.recovery_margin_weight
-        if isinstance(w, bool) or not isinstance(w, (int, float)) or not (
-                math.isfinite(w) and w >= 0.0):
-            raise ValueError(f"guard parameter recovery_margin_weight: must be a finite number "
-                             f">= 0 (rad per margin level), got {w!r}")
         if self.horizon > 10.0:
             raise ValueError(f"guard parameter horizon: must be <= 10 s, got {self.horizon!r}")
         s = self.override_scale
@@ -274,7 +254,6 @@ class GuardCore:
     _rest_since: float | None = None
     _recovery: tuple[float, float] = (0.0, 0.0)
     _recovery_peak: float = math.inf   # |peak tilt| (rad) the chosen recovery predicted
-    _recovery_front: bool = True       # the recovery is for a tip over the front edge
     _last_intervened: bool = False
     _utilisation: float | None = None
     _state_t: float = -math.inf
@@ -342,18 +321,7 @@ class GuardCore:
                     if not alive:
                         return (Mode.FAIL_CLOSED, (0.0, 0.0), 0.0, "base at rest, monitor "
                                 "stale: commands neutral", math.nan)
-                    back = self._limit_all(ub, us, snap, "base at rest: handed back; ")
-                    if back[4] > -math.inf:
-                        return back
-                    # what the operator would get predicts a tip from here (the base at
-                    # rest on the brink, e.g. the boom's lowering stopped): not handed
-                    # back, a recovery chosen again from the resting base
-                    was = self._recovery
-                    best = self._choose_recovery(snap, 1.0 if self._recovery_front else -1.0)
-                    return (Mode.RECOVER, best, 0.0,
-                            f"{stale}base at rest but the operator's commands predict a "
-                            f"tip: recovery boom {best[0]:+.2f} stick {best[1]:+.2f} (was "
-                            f"{was[0]:+.2f}, {was[1]:+.2f})", math.nan)
+                    return self._limit_all(ub, us, snap, "base at rest: handed back; ")
             else:
                 self._rest_since = None
             if abs(tilt) > self._recovery_peak + cfg.replan_tilt:
@@ -420,34 +388,24 @@ class GuardCore:
 
         The |peak tilt| it predicts is what :meth:`_advise` re-plans against.
         """
-        self._recovery_front = tilt > 0.0
-        cands = RECOVERY_FRONT if self._recovery_front else RECOVERY_REAR
+        cands = RECOVERY_FRONT if tilt > 0.0 else RECOVERY_REAR
         costs = {c: self._recovery_cost(snap, c) for c in cands}
-        best = min(cands, key=lambda c: costs[c][0])
+        best = min(cands, key=costs.__getitem__)
         self._recovery = best
-        self._recovery_peak = costs[best][1]
+        self._recovery_peak = costs[best] % 1e3
         return best
 
-    def _recovery_cost(self, snap: Any, cmd: tuple[float, float]) -> tuple[float, float]:
-        """(cost, predicted |peak tilt| rad) of the recovery ``cmd`` held from ``snap``.
+    def _recovery_cost(self, snap: Any, cmd: tuple[float, float]) -> float:
+        """Predicted |peak tilt| (rad), + 1e3 for an overturn or a prediction that froze.
 
-        The cost is the |peak tilt|, plus ``recovery_margin_weight`` times the margin level
-        (module docstring) that the prediction's *end* margins fall short of 1 (the
-        slow-down margin; more margin than that earns nothing), plus 1e3 for an overturn or
-        a prediction that froze. A prediction freezes (``simulated`` < ``horizon``) when
-        both edges lift (the base thrown off the ground, where the model stops): measured on
-        paper case 2, the full boom-down-and-stick-in recovery from a 0.1 deg onset had the
-        least peak tilt and left the machine frozen in both-lift.
+        A prediction freezes (``simulated`` < ``horizon``) when both edges lift (the base
+        thrown off the ground, where the model stops): measured on paper case 2, the full
+        boom-down-and-stick-in recovery from a 0.1 deg onset had the least peak tilt and
+        left the machine frozen in both-lift.
         """
-        cfg = self.config
-        p = self.predictor.predict(snap, commands=cmd, horizon=cfg.horizon)
+        p = self.predictor.predict(snap, commands=cmd, horizon=self.config.horizon)
         frozen = p.simulated < p.horizon - 1e-9
-        end = min((p.end_front_margin - cfg.margin_stop) / (cfg.margin_slow - cfg.margin_stop),
-                  (p.end_rear_margin - cfg.margin_stop_rear)
-                  / (cfg.margin_slow_rear - cfg.margin_stop_rear))
-        short = cfg.recovery_margin_weight * (1.0 - min(1.0, end))
-        peak = abs(p.peak_tilt)
-        return (1e3 if p.overturn or frozen else 0.0) + peak + short, peak
+        return (1e3 if p.overturn or frozen else 0.0) + abs(p.peak_tilt)
 
     def _predict_level(self, snap: Any, cmd: tuple[float, float]) -> float:
         p = self.predictor.predict(snap, commands=cmd, horizon=self.config.horizon)

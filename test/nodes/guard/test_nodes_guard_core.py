@@ -19,14 +19,12 @@ class LinearPredictor:
     """Predicted least margin = base + gain_boom * u_boom + gain_stick * u_stick (N m).
 
     A margin below zero is reported as a front tip; ``peaks`` maps a command pair to the
-    predicted peak tilt (rad) for the recovery choice, ``ends`` to the front margin at the end
-    of the horizon (N m; the least margin where not given).
+    predicted peak tilt (rad) for the recovery choice.
     """
 
-    def __init__(self, base, gain_boom, gain_stick, peaks=None, rear=5e5, ends=None):
+    def __init__(self, base, gain_boom, gain_stick, peaks=None, rear=5e5):
         self.base, self.gb, self.gs, self.rear = base, gain_boom, gain_stick, rear
         self.peaks = peaks or {}
-        self.ends = ends or {}
         self.calls = []
 
     def predict(self, snap, commands, horizon):
@@ -37,9 +35,7 @@ class LinearPredictor:
                                edge="front" if tip else "none",
                                peak_tilt=self.peaks.get(tuple(commands), 0.01 if tip else 0.0),
                                min_front_margin=m, min_rear_margin=self.rear, events=(),
-                               horizon=horizon, simulated=horizon,
-                               end_front_margin=self.ends.get(tuple(commands), m),
-                               end_rear_margin=self.rear)
+                               horizon=horizon, simulated=horizon)
 
 
 def snap(tilt=0.0, rate=0.0):
@@ -51,9 +47,7 @@ def test_config_rejects_bad_values_by_name():
                      ({"margin_slow": 1e4, "margin_stop": 2e4}, "margin_slow"),
                      ({"override_scale": 1.0}, "override_scale"),
                      ({"monitor_timeout": -1.0}, "monitor_timeout"),
-                     ({"advisory": "yes"}, "advisory"),
-                     ({"recovery_margin_weight": -0.01}, "recovery_margin_weight"),
-                     ({"recovery_margin_weight": math.inf}, "recovery_margin_weight")):
+                     ({"advisory": "yes"}, "advisory")):
         with pytest.raises(ValueError, match=name):
             GuardConfig(**kw)
 
@@ -184,51 +178,6 @@ def test_a_recovery_whose_prediction_freezes_in_both_lift_is_not_chosen():
     assert (d.mode, d.boom, d.stick) == (Mode.RECOVER, -0.45, -1.0)
 
 
-def test_of_two_recoveries_with_close_peaks_the_one_that_leaves_margin_is_driven():
-    # neutral peaks 0.03 deg lower but sets the base down just above the stop margin; the
-    # stick curled in ends at the slow-down margin and more
-    peaks = {c: 0.1 for c in RECOVERY_FRONT}
-    peaks[(0.0, 0.0)] = math.radians(0.50)
-    peaks[(-0.45, -1.0)] = math.radians(0.53)
-    ends = {(0.0, 0.0): 31e3, (-0.45, -1.0): 90e3}
-    tip = snap(tilt=math.radians(0.2), rate=0.02)
-    core = GuardCore(GuardConfig(), LinearPredictor(1e6, 0.0, 0.0, peaks, ends=ends))
-    d = core.step(0.0, (0.0, 0.0), tip, True)
-    assert (d.mode, d.boom, d.stick) == (Mode.RECOVER, -0.45, -1.0)
-    # the weight is what does it: without it the least peak is driven
-    core = GuardCore(GuardConfig(recovery_margin_weight=0.0),
-                     LinearPredictor(1e6, 0.0, 0.0, peaks, ends=ends))
-    d = core.step(0.0, (0.0, 0.0), tip, True)
-    assert (d.mode, d.boom, d.stick) == (Mode.RECOVER, 0.0, 0.0)
-    # margin at the end does not buy a much larger peak (0.5 deg more)
-    peaks[(-0.45, -1.0)] = math.radians(1.0)
-    core = GuardCore(GuardConfig(), LinearPredictor(1e6, 0.0, 0.0, peaks, ends=ends))
-    d = core.step(0.0, (0.0, 0.0), tip, True)
-    assert (d.mode, d.boom, d.stick) == (Mode.RECOVER, 0.0, 0.0)
-
-
-def test_a_base_at_rest_is_not_handed_back_into_a_predicted_tip():
-    peaks = {c: 0.1 for c in RECOVERY_FRONT}
-    peaks[(0.0, -1.0)] = 0.03
-    pred = LinearPredictor(1e6, 0.0, 0.0, peaks)
-    core = GuardCore(GuardConfig(rest_time=0.5), pred)
-    assert core.step(0.0, (0.0, 0.0), snap(tilt=math.radians(1.0), rate=0.1), True).mode \
-        is Mode.RECOVER
-    assert core.step(0.1, (0.0, 0.0), snap(), True).mode is Mode.RECOVER
-    # at rest for rest_time, but from here even the operator's neutral predicts a tip (the
-    # base set down on the brink): the guard keeps the recovery, chosen again from here
-    pred.base = -1e3
-    d = core.step(0.6, (0.0, 0.0), snap(), True)
-    assert (d.mode, d.boom, d.stick) == (Mode.RECOVER, 0.0, -1.0)
-    assert "predict a tip" in d.reason
-    # once the operator's commands predict no tip from the resting base, it hands back
-    pred.base = 1e6
-    assert core.step(0.7, (0.0, 0.0), snap(), True).mode is Mode.RECOVER
-    d = core.step(1.2, (0.0, 0.0), snap(), True)
-    assert (d.mode, d.boom, d.stick) == (Mode.PASS, 0.0, 0.0) and "handed back" in d.reason
-    assert core.counts["recover"] == 1
-
-
 def test_rear_tip_recovery_moves_the_load_out_and_down():
     core = GuardCore(GuardConfig(), LinearPredictor(1e6, 0.0, 0.0))
     d = core.step(0.0, (1.0, -1.0), snap(tilt=-math.radians(0.5)), True)
@@ -336,7 +285,7 @@ class TiltDependent:
         return SimpleNamespace(overturn=False, time_to_tip=0.0, edge="front",
                                peak_tilt=tilt + extra, min_front_margin=-1.0,
                                min_rear_margin=5e5, events=(), horizon=horizon,
-                               simulated=horizon, end_front_margin=-1.0, end_rear_margin=5e5)
+                               simulated=horizon)
 
 
 def test_a_tip_that_outgrows_its_recovery_is_planned_again():
