@@ -36,7 +36,7 @@ from .hybrid.simulator import Simulator
 from .modes import Phase
 from .params import Machine, load_machine
 from .plots import plot_run
-from .scenario import Scenario, check_in_limits, planar_only
+from .scenario import Scenario, check_scenario_limits, planar_only
 
 __all__ = ["COLUMNS", "RunResult", "build_simulator", "run_scenario", "summarize",
            "write_outputs"]
@@ -95,20 +95,7 @@ def build_simulator(scenario: Scenario, machine: Machine | None = None, *,
     planar_only(scenario, "the planar simulator")
     if machine is None:
         machine = load_machine(scenario.machine_file)
-    lim = machine.limits
-    for name, value, (lo, hi) in (("boom_angle", scenario.boom_angle, lim.boom_angle),
-                                  ("stick_angle", scenario.stick_angle, lim.stick_angle)):
-        key, line = scenario.written.get(f"initial.{name}", (f"initial.{name}", None))
-        check_in_limits(value, lo, hi, src_file=scenario.file, key=key, line=line)
-    limit = machine.payload.max_mass
-    masses = [("initial.payload_mass", scenario.payload_mass)]
-    masses += [(f"payload[{i}].mass", e.mass) for i, e in enumerate(scenario.payload_events)]
-    masses += [(f"triggers[{i}].payload_mass", tr.payload_mass)
-               for i, tr in enumerate(scenario.triggers) if tr.payload_mass is not None]
-    for key, m in masses:
-        if m > limit:
-            raise ConfigError(f"must be <= the machine's payload.max_mass {limit:g} kg, got "
-                              f"{m:g}", file=scenario.file, key=key)
+    check_scenario_limits(scenario, machine)
     try:
         sim = Simulator(machine, slope=scenario.slope, boom_angle=scenario.boom_angle,
                         stick_angle=scenario.stick_angle, payload_mass=scenario.payload_mass,

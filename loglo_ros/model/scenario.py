@@ -41,11 +41,14 @@ from bisect import bisect_right
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import ConfigError
 from ..paths import default_machine_file
 from .yamlio import Source, join_key, load_yaml
+
+if TYPE_CHECKING:
+    from .params import Machine
 
 CIRCUITS = ("boom", "stick")
 #: the valves a scenario may command: the arm's circuits and the swing (the 3D model's)
@@ -293,6 +296,28 @@ class Scenario:
 _TOP_REQUIRED = ("duration", "initial")
 _TOP_OPTIONAL = ("name", "description", "machine", "slope", "slope_deg", "cross_slope",
                  "cross_slope_deg", "hydraulics", "commands", "arm", "payload", "triggers")
+
+
+def check_scenario_limits(scenario: Scenario, machine: Machine) -> None:
+    """Check a scenario against the machine: a ConfigError (file, key, line) otherwise.
+
+    The initial angles within the joint limits, every payload it sets at most
+    ``payload.max_mass``; what the planar and the 3D runners check alike.
+    """
+    lim = machine.limits
+    for name, value, (lo, hi) in (("boom_angle", scenario.boom_angle, lim.boom_angle),
+                                  ("stick_angle", scenario.stick_angle, lim.stick_angle)):
+        key, line = scenario.written.get(f"initial.{name}", (f"initial.{name}", None))
+        check_in_limits(value, lo, hi, src_file=scenario.file, key=key, line=line)
+    limit = machine.payload.max_mass
+    masses = [("initial.payload_mass", scenario.payload_mass)]
+    masses += [(f"payload[{i}].mass", e.mass) for i, e in enumerate(scenario.payload_events)]
+    masses += [(f"triggers[{i}].payload_mass", tr.payload_mass)
+               for i, tr in enumerate(scenario.triggers) if tr.payload_mass is not None]
+    for key, m in masses:
+        if m > limit:
+            raise ConfigError(f"must be <= the machine's payload.max_mass {limit:g} kg, got "
+                              f"{m:g}", file=scenario.file, key=key)
 
 
 def planar_only(scenario: Scenario, what: str) -> None:
@@ -584,6 +609,7 @@ def check_in_limits(value: float, lo: float, hi: float, *, src_file: str | None,
 
 __all__: Sequence[str] = (
     "CIRCUITS", "Condition", "MoveTo", "PayloadEvent", "Quintic", "SIGNALS", "Scenario",
-    "Schedule", "Trigger", "VALVES", "check_in_limits", "load_scenario", "planar_only",
+    "Schedule", "Trigger", "VALVES", "check_in_limits", "check_scenario_limits",
+    "load_scenario", "planar_only",
     "quintic_move", "scenario_from_mapping",
 )

@@ -44,7 +44,15 @@ from .hydraulics import CircuitRec, MotorCircuitRec, SupplyRec, circuit_rates, m
 from .jit import flush_stale, jit
 from .kernels import command
 from .params import Machine
-from .spatial import NO_HINGE, SpatialRec, chain_geometry, chain_terms, pack_spatial, rnea
+from .spatial import (
+    NO_HINGE,
+    SpatialRec,
+    chain_geometry,
+    chain_terms,
+    pack_spatial,
+    rest_edge_moments,
+    rnea,
+)
 
 __all__ = [
     "N_STATE3",
@@ -311,20 +319,11 @@ def guards3(t: float, y: np.ndarray, M: SpatialModel, S: np.ndarray, g: np.ndarr
     edge = int(S[S_EDGE])
     P = M.chain
     if edge == NO_HINGE:
-        pts, axs, cen, ten, mas, _ = chain_geometry(P, NO_HINGE, 0.0, y[SWING], y[BOOM],
-                                                    y[STICK])
-        qd = np.array([y[R_SWING], y[R_BOOM], y[R_STICK]])
-        qdd = np.array([aw, a4, a5])
-        gv = np.array([P.gx, P.gy, P.gz])
-        _, f0, n0 = rnea(pts, axs, cen, ten, mas, qd, qdd, gv)
-        b = P.carriage
-        cc = np.array([b.cx, b.cy, b.cz])
-        wc = b.m * gv
+        moments = rest_edge_moments(P, y[SWING], y[BOOM], y[STICK],
+                                    np.array([y[R_SWING], y[R_BOOM], y[R_STICK]]),
+                                    np.array([aw, a4, a5]))
         for k in range(4):
-            e = P.edges[k]
-            pe = np.array([e[0], e[1], e[2]])
-            a = np.array([e[3], e[4], e[5]])
-            g[k] = a @ (-n0 + np.cross(pe, f0) + np.cross(cc - pe, wc))
+            g[k] = moments[k]
         i = 4
     else:
         g[0] = y[HINGE]

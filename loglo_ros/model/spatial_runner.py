@@ -22,10 +22,10 @@ import numpy as np
 
 from .footprint import FOOTPRINT_EDGES
 from .hybrid.integrators import Tolerances
-from .hybrid.spatial import SpatialEvent, SpatialSimulator, spatial_simulator
+from .hybrid.spatial import SpatialEvent, spatial_simulator
 from .jit import python_entry
 from .params import Machine
-from .scenario import Scenario, check_in_limits
+from .scenario import Scenario, check_scenario_limits
 from .spatial import NO_HINGE, rest_edge_moments
 from .spatial_model import (
     BOOM,
@@ -37,6 +37,7 @@ from .spatial_model import (
     SWING,
     accelerations3,
     joint_torques3,
+    pack_segment3,
 )
 
 __all__ = ["SPATIAL_COLUMNS", "SpatialResult", "run_spatial", "write_spatial_outputs"]
@@ -78,25 +79,12 @@ class SpatialResult:
     summary: dict[str, Any]
 
 
-def _payload_at(sim: SpatialSimulator, scenario: Scenario, times: np.ndarray) -> np.ndarray:
-    out = np.full(len(times), scenario.payload_mass)
-    for e in sim.events:
-        if e.kind in ("payload", "trigger") and "kg ->" in e.detail:
-            mass = float(e.detail.split("kg ->")[1].split("kg")[0])
-            out[times >= e.t] = mass
-    return out
-
-
 def run_spatial(scenario: Scenario, machine: Machine, *, rate: float = 100.0,
                 tolerances: Tolerances | None = None) -> SpatialResult:
     """Integrate a scenario on the 3D model for its duration, sampled at ``rate`` Hz."""
     if not rate > 0.0 or not math.isfinite(rate):
         raise ValueError(f"output rate must be a positive number of Hz, got {rate!r}")
-    lim = machine.limits
-    for name, value, (lo, hi) in (("boom_angle", scenario.boom_angle, lim.boom_angle),
-                                  ("stick_angle", scenario.stick_angle, lim.stick_angle)):
-        key, line = scenario.written.get(f"initial.{name}", (f"initial.{name}", None))
-        check_in_limits(value, lo, hi, src_file=scenario.file, key=key, line=line)
+    check_scenario_limits(scenario, machine)
     sim = spatial_simulator(scenario, machine, tolerances=tolerances)
     wall0 = time.perf_counter()
     sim.run(scenario.duration)
@@ -105,11 +93,13 @@ def run_spatial(scenario: Scenario, machine: Machine, *, rate: float = 100.0,
     times = np.arange(n + 1) / rate
     tr = sim.sample(times)
     y = tr.y
-    payload = _payload_at(sim, scenario, times)
+    payload = np.array(tr.payload)
     moments = np.empty((len(times), 4))
+    zero = (0.0,) * 6
     for i in range(len(times)):
-        rec = sim._model(float(payload[i]))
-        S = sim._segment_array(float(times[i]), y[i], tr.edge[i], tr.locked[i])
+        rec = sim.model(float(payload[i]))
+        # the mode is all the accelerations read of S: the torques come from the pressures
+        S = pack_segment3(tr.edge[i], float(times[i]), zero, zero, zero, locked=tr.locked[i])
         tau_w, tau4, tau5 = _torques(float(times[i]), y[i], rec, S)
         _, aw, a4, a5, _ = _accelerations(y[i], rec, S, tau_w, tau4, tau5)
         moments[i] = _edge_moments(rec.chain, y[i, SWING], y[i, BOOM], y[i, STICK],

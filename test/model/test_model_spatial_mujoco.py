@@ -11,12 +11,11 @@ gyroscopic load shows.
 
 import math
 
+import mujoco  # the test extra's (setup.py): a missing MuJoCo is an error, not a skip
 import numpy as np
 import pytest
 
 from loglo_ros.model.spatial import NO_HINGE, SpatialBody, chain_terms, pack_spatial
-
-mujoco = pytest.importorskip("mujoco", reason="MuJoCo is the test extra's (setup.py)")
 
 
 def _inertial(b: SpatialBody) -> str:

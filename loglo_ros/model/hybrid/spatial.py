@@ -115,13 +115,15 @@ class SpatialEvent:
 class SpatialTrajectory:
     """A 3D run sampled: times (s), the state rows (n, 17), the mode per sample, the events.
 
-    The mode: the edge index the base turns on, or -1 at rest; the swing braked or not.
+    The mode: the edge index the base turns on, or -1 at rest; the swing braked or not; the
+    payload (kg) in force.
     """
 
     t: np.ndarray
     y: np.ndarray
     edge: list[int]
     locked: list[bool]
+    payload: list[float]
     events: list[SpatialEvent] = field(default_factory=list)
 
     @property
@@ -157,6 +159,7 @@ class _Piece:
     t1: float
     edge: int
     locked: bool
+    payload: float
     sol: Callable[[float], np.ndarray] | None
     y0: np.ndarray
 
@@ -194,7 +197,7 @@ class SpatialSimulator:
         y = np.zeros(N_STATE3)
         y[SWING], y[BOOM], y[STICK] = float(swing), float(boom_angle), float(stick_angle)
         hyd = machine.hydraulics
-        _, h = chain_terms(self._model(payload_mass).chain, NO_HINGE,
+        _, h = chain_terms(self.model(payload_mass).chain, NO_HINGE,
                            np.array([y[SWING], y[BOOM], y[STICK]]), np.zeros(3))
         pb = steady_state_pressures(hyd.boom, hyd, y[BOOM], float(h[1]))
         ps = steady_state_pressures(hyd.stick, hyd, y[STICK], float(h[2]))
@@ -220,7 +223,13 @@ class SpatialSimulator:
         self.timeline.add_payload_event(t, mass)
 
     def add_trigger(self, trigger: Trigger) -> None:
-        """Arm a once-only state trigger (its commands: boom and stick)."""
+        """Arm a once-only state trigger (its commands: boom, stick and swing).
+
+        A trigger on an edge moment is a ConfigError: the 3D model's triggers read none yet.
+        """
+        if trigger.signals() & {"moment_front", "moment_rear"}:
+            raise ConfigError(f"trigger {trigger.name!r}: the 3D model's triggers read no edge "
+                              "moment yet", key="triggers")
         self.timeline.add_trigger(trigger)
 
     # -- the run --------------------------------------------------------------------------
@@ -230,7 +239,8 @@ class SpatialSimulator:
         edge, y, stop = self._enter(t, y, edge)
         while t < t_end:
             if stop:
-                self.pieces.append(_Piece(t, t_end, edge, locked, None, y.copy()))
+                self.pieces.append(_Piece(t, t_end, edge, locked, self.timeline.inputs.payload_mass,
+                                          None, y.copy()))
                 return
             t, y, edge, locked, stop = self._segment(t, y, edge, locked, t_end)
 
@@ -239,6 +249,7 @@ class SpatialSimulator:
         ys = np.empty((len(times), N_STATE3))
         edges = []
         locked = []
+        payload = []
         j = 0
         for i, t in enumerate(times):
             while j + 1 < len(self.pieces) and self.pieces[j + 1].t0 <= t:
@@ -247,11 +258,13 @@ class SpatialSimulator:
             ys[i] = p.y(float(t))
             edges.append(p.edge)
             locked.append(p.locked)
-        return SpatialTrajectory(np.asarray(times, dtype=float), ys, edges, locked,
+            payload.append(p.payload)
+        return SpatialTrajectory(np.asarray(times, dtype=float), ys, edges, locked, payload,
                                  list(self.events))
 
     # -- pieces of the machine ------------------------------------------------------------
-    def _model(self, m_p: float) -> SpatialModel:
+    def model(self, m_p: float) -> SpatialModel:
+        """The :class:`~..spatial_model.SpatialModel` for payload ``m_p`` (kg), cached."""
         rec = self._records.get(m_p)
         if rec is None:
             rec = self._records[m_p] = pack_spatial_model(self.machine, m_p, self.slope,
@@ -268,7 +281,7 @@ class SpatialSimulator:
         hit = self._theta.get(key)
         if hit is None:
             lim = self.machine.limits
-            rec = self._model(m_p).chain
+            rec = self.model(m_p).chain
             b0, b1 = lim.boom_angle
             s0, s1 = lim.stick_angle
             hit = max(_tipping(rec, edge, psi, b0 + (b1 - b0) * i / 8, s0 + (s1 - s0) * j / 8)
@@ -278,7 +291,7 @@ class SpatialSimulator:
 
     def _segment_array(self, t: float, y: np.ndarray, edge: int, locked: bool) -> np.ndarray:
         inp = self.timeline.inputs
-        m = self._model(inp.payload_mass)
+        m = self.model(inp.payload_mass)
         boom = schedule_poly(inp.boom_command, t, t_ref=t)[1]   # type: ignore[arg-type]
         stick = schedule_poly(inp.stick_command, t, t_ref=t)[1]  # type: ignore[arg-type]
         swing = schedule_poly(self.swing_command, t, t_ref=t)[1]
@@ -302,9 +315,6 @@ class SpatialSimulator:
         return out
 
     def _trigger_margin(self, trig: Trigger, t: float, y: np.ndarray, edge: int) -> float:
-        if trig.signals() & {"moment_front", "moment_rear"}:
-            raise ConfigError(f"trigger {trig.name!r}: the 3D model's triggers read no edge "
-                              "moment yet", key="triggers")
         sign = -1.0 if edge == 0 else 1.0 if edge == 1 else 0.0
         sig = {"t": t, "base_tilt": sign * y[HINGE], "boom_angle": y[BOOM],
                "stick_angle": y[STICK], "base_tilt_rate": sign * y[R_HINGE],
@@ -356,7 +366,7 @@ class SpatialSimulator:
                                         _mode(before), _mode(after), lift, detail))
 
     def _rest_moments(self, t: float, y: np.ndarray, locked: bool) -> np.ndarray:
-        m = self._model(self.timeline.inputs.payload_mass)
+        m = self.model(self.timeline.inputs.payload_mass)
         S = self._segment_array(t, y, NO_HINGE, locked)
         g = np.empty(n_guards3(S))
         _guards(t, y, m, S, g)
@@ -396,12 +406,12 @@ class SpatialSimulator:
         from scipy.integrate import LSODA
 
         tl = self.timeline
-        if not locked and abs(y[SWING_S]) <= self._model(tl.inputs.payload_mass).overlap \
+        if not locked and abs(y[SWING_S]) <= self.model(tl.inputs.payload_mass).overlap \
                 and y[R_SWING] == 0.0:
             locked = True
         t_bound = min(tl.segment_end(t), t_end)
         inp = tl.inputs
-        m = self._model(inp.payload_mass)
+        m = self.model(inp.payload_mass)
         S = self._segment_array(t, y, edge, locked)
         triggers = tl.armed()
         guards = self._guards_of(S, m, triggers)
@@ -434,10 +444,12 @@ class SpatialSimulator:
             hit = earliest_crossing(guards, g_old, g_new, t_old, t_new, sol, tol.event_xtol)
             if hit is not None:
                 te, i = hit
-                self.pieces.append(_Piece(t_old, te, edge, locked, sol, np.zeros(0)))
+                self.pieces.append(_Piece(t_old, te, edge, locked, inp.payload_mass, sol,
+                                          np.zeros(0)))
                 return self._handle(guards[i], i, te, np.asarray(sol(te)), sol, t_new, edge,
                                     locked, S)
-            self.pieces.append(_Piece(t_old, t_new, edge, locked, sol, np.zeros(0)))
+            self.pieces.append(_Piece(t_old, t_new, edge, locked, inp.payload_mass, sol,
+                                      np.zeros(0)))
             g_old = g_new
         y1 = solver.y.copy()
         return self._at_break(t_bound, y1, edge, locked)
@@ -486,7 +498,7 @@ class SpatialSimulator:
             return te, ye, edge, locked, True
         # touchdown: the far side lands
         m_p = self.timeline.inputs.payload_mass
-        r = footprint_impact(self._model(m_p).chain, edge, ye[SWING], ye[BOOM], ye[STICK],
+        r = footprint_impact(self.model(m_p).chain, edge, ye[SWING], ye[BOOM], ye[STICK],
                              [ye[R_HINGE], ye[R_SWING], ye[R_BOOM], ye[R_STICK]],
                              swing_locked=locked,
                              rest_rate_tolerance=self.machine.impact.rest_rate_tolerance)
